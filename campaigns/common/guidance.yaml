@@ -2,7 +2,7 @@
 cpcs:
   cycle_s: 4.0                      # re-planning cycle of the cascade corrector
   law_period_s: 0.2                 # guidance laws at 5 Hz, in the closed loop and the predictor alike
-  predictor_step_s: 0.1             # = the truth step: the prediction repeats the flown discretisation
+  predictor_step_s: 0.2             # one step per law sample: the actuators ramp linearly between samples, so RK4 is exact-order
   qbar_level_pa: 12000.0            # first guess of the qbar level
   qbar_level_min_pa: 8500.0
   qbar_level_max_pa: 17000.0

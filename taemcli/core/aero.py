@@ -27,7 +27,7 @@ ALPHA_BELOW_REACH = 2
 """The commanded lift is below the lift at ``alpha_min``; ``alpha_min`` is returned."""
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def grid_position(grid: np.ndarray, x: float) -> tuple[int, float]:
     """Cell index and fraction of ``x`` on a strictly increasing grid, clamped to the edges."""
     n = grid.shape[0]
@@ -46,7 +46,7 @@ def grid_position(grid: np.ndarray, x: float) -> tuple[int, float]:
     return lo, (x - grid[lo]) / (grid[lo + 1] - grid[lo])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _bilinear(layer: int, table: np.ndarray, i: int, ti: float, j: int, tj: float) -> float:
     c00 = table[layer, i, j]
     c01 = table[layer, i, j + 1]
@@ -55,7 +55,7 @@ def _bilinear(layer: int, table: np.ndarray, i: int, ti: float, j: int, tj: floa
     return (1.0 - ti) * ((1.0 - tj) * c00 + tj * c01) + ti * ((1.0 - tj) * c10 + tj * c11)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def body_coefficients(
     mach: float,
     alpha_rad: float,
@@ -72,13 +72,22 @@ def body_coefficients(
     return cx, cz
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def coefficient_layers(
     mach: float, alpha_rad: float, mach_grid: np.ndarray, alpha_grid_rad: np.ndarray, aero_table: np.ndarray
 ) -> tuple[float, float, float, float]:
     """The four table layers (C_X0, C_Z0 and the speedbrake slopes) at one (Mach, alpha): one
     grid search for callers that need the coefficients at several deflections."""
     i, ti = grid_position(mach_grid, mach)
+    return coefficient_layers_in_mach_cell(i, ti, alpha_rad, alpha_grid_rad, aero_table)
+
+
+@njit(cache=True, error_model="numpy")
+def coefficient_layers_in_mach_cell(
+    i: int, ti: float, alpha_rad: float, alpha_grid_rad: np.ndarray, aero_table: np.ndarray
+) -> tuple[float, float, float, float]:
+    """``coefficient_layers`` with the Mach cell ``(i, ti)`` of ``grid_position`` already found:
+    for root finds in alpha at one flight condition (the Mach search is done once, not per try)."""
     j, tj = grid_position(alpha_grid_rad, alpha_rad)
     return (
         _bilinear(CX0, aero_table, i, ti, j, tj),
@@ -88,7 +97,7 @@ def coefficient_layers(
     )
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def lift_drag_coefficients(
     mach: float,
     alpha_rad: float,
@@ -104,7 +113,7 @@ def lift_drag_coefficients(
     return cx * sa - cz * ca, -cx * ca - cz * sa
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def alpha_for_lift_coefficient(
     cl_cmd: float,
     mach: float,

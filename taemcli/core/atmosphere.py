@@ -39,7 +39,7 @@ def make_atmosphere_table(altitude_m: np.ndarray, density_kgm3: np.ndarray, soun
     return np.ascontiguousarray(np.vstack((h, np.log(rho), a)))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def atmosphere(h_m: float, atm_table: np.ndarray) -> tuple[float, float]:
     """Density and speed of sound at altitude ``h_m``.
 

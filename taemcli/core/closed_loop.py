@@ -16,7 +16,7 @@ from numba import njit
 from taemcli.core.cpcs_laws import CS_PHASE, CS_QREF, CS_Z_D, CS_Z_LD, cpcs_commands, update_aero_correction
 from taemcli.core.cpcs_predictor import apply_rate_limits
 from taemcli.core.eom import aero_accelerations, load_factor_g, rk4_step_ramped
-from taemcli.core.frames import geodetic_to_runway, runway_velocity
+from taemcli.core.frames import geodetic_to_runway, rk4_ground_distance
 from taemcli.core.shuttle_laws import SS_PHASE_LOG, SS_QREF_LOG, shuttle_commands
 from taemcli.core.vehicle import VP_RADIUS_M
 
@@ -70,13 +70,13 @@ LOG_DSB_CMD = 26
 N_LOG = 27
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def seed_compiled_rng(seed: int) -> None:
     """Seed numba's own random generator (sensor noise) for a reproducible flight."""
     np.random.seed(seed)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def guidance_commands(
     kind: int,
     x: np.ndarray,
@@ -105,7 +105,7 @@ def guidance_commands(
     return math.nan, -1.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _log_row(
     log: np.ndarray,
     i: int,
@@ -148,7 +148,7 @@ def _log_row(
     log[i, LOG_DSB_CMD] = cmd[2]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def fly_segment(
     kind: int,
     t: float,
@@ -197,35 +197,33 @@ def fly_segment(
             sensed_drag += sim[SIM_NOISE_DRAG] * np.random.standard_normal()
         # the guidance laws run at their own sample period (commands held in between); the
         # actuators and the equations of motion at the integration step
-        if int(round(t / dt)) % k_law == 0:
+        sub = int(round(t / dt)) % k_law
+        if sub == 0:
             qref, phase = guidance_commands(kind, x, act, sensed_lift, sensed_drag, gs, gp, onboard, rwy, law_dt, cmd)
         if n_log < cap:
             _log_row(log, n_log, t, x, act, cmd, rwy, aero, qref, phase, s_flown, gs[CS_Z_LD], gs[CS_Z_D])
             n_log += 1
         act_prev[:] = act
-        apply_rate_limits(cmd, act, p, dt)
+        apply_rate_limits(cmd, act, p, dt, k_law - sub)
         rk4_step_ramped(x, act_prev, act, dt, truth, work, xn)
         h0 = x[0] - p[VP_RADIUS_M]
         h1 = xn[0] - p[VP_RADIUS_M]
         if not (h1 == h1 and xn[3] == xn[3]):
             return t, n_log, STATUS_NAN, s_flown
-        # ground speed in the runway frame, the frame the planned track is measured in
-        xd0, yd0 = runway_velocity(x, rwy)
-        xd1, yd1 = runway_velocity(xn, rwy)
-        vh0 = math.sqrt(xd0 * xd0 + yd0 * yd0)
-        vh1 = math.sqrt(xd1 * xd1 + yd1 * yd1)
+        # ground distance in the runway frame, the frame the planned track is measured in
+        ds = rk4_ground_distance(work, dt, rwy)
         if h1 <= h_ali:
             f = (h0 - h_ali) / (h0 - h1) if h0 > h1 else 1.0
             for i in range(6):
                 x[i] = x[i] + f * (xn[i] - x[i])
             t += f * dt
-            s_flown += f * dt * 0.5 * (vh0 + vh1)
+            s_flown += f * ds
             if n_log < cap:
                 aero = aero_accelerations(x, act[0], act[2], truth)
                 _log_row(log, n_log, t, x, act, cmd, rwy, aero, qref, phase, s_flown, gs[CS_Z_LD], gs[CS_Z_D])
                 n_log += 1
             return t, n_log, STATUS_ALI, s_flown
-        s_flown += dt * 0.5 * (vh0 + vh1)
+        s_flown += ds
         x[:] = xn
         t += dt
         if x[3] < sim[SIM_V_MIN]:

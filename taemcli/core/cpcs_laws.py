@@ -11,14 +11,13 @@ import math
 import numpy as np
 from numba import njit
 
-from taemcli.core.aero import coefficient_layers, lift_drag_coefficients
+from taemcli.core.aero import coefficient_layers_in_mach_cell, grid_position
 from taemcli.core.atmosphere import atmosphere
 from taemcli.core.constants import SCALE_HEIGHT_M
 from taemcli.core.eom import aero_accelerations
 from taemcli.core.frames import geodetic_to_runway, runway_velocity, wrap_angle
 from taemcli.core.ground_track import (
     acquisition_segments,
-    hac_center_on_course,
     hac_tangency,
     spiral_arc_length,
     spiral_radius,
@@ -87,7 +86,12 @@ CP_GAMMA_ALI = 42
 CP_HAC_BANK_MAX = 43  # bank limit of the HAC law, rad
 CP_LIFT_MARGIN = 44  # fraction of the lift at alpha_max a banked turn may use
 CP_Y_HAC = 45  # HAC exit ordinate: the exit lies on the final line through the ALI, m
-N_CPCS_PARAMS = 46
+# derived by set_derived_parameters (trigonometry the laws would otherwise repeat every sample)
+CP_SIN_CHI_F = 46
+CP_COS_CHI_F = 47
+CP_SIN_GAMMA_MIN = 48
+CP_SIN_GAMMA_MAX = 49
+N_CPCS_PARAMS = 50
 
 # --- guidance state gs ------------------------------------------------------------------------
 CS_PHASE = 0
@@ -106,25 +110,46 @@ CS_SLOPE_Q = 12  # last secant slopes d f / d x, warm start of the next cycle
 CS_SLOPE_RF = 13
 CS_SLOPE_SB = 14
 CS_LTAN_PREV = 15  # straight distance to the tangency at the previous call, m
-N_CPCS_STATE = 16
+CS_LIFT_SLOPE = 16  # d(lift residual)/d(alpha) at the last alpha command, m/s^2/rad (warm start)
+N_CPCS_STATE = 17
+
+LIFT_RESIDUAL_TOL_MPS2 = 1e-6
+"""Convergence of the alpha command's root find: 1e-6 m/s^2 of lift is ~4e-9 rad of alpha here."""
 
 PHASE_ACQUISITION = 0
 PHASE_HAC = 1
 PHASE_PREFINAL = 2
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def set_derived_parameters(gp: np.ndarray) -> None:
+    """Fill the derived ``gp`` entries (sines and cosines of the final course and of the
+    flight-path-angle limits); call after setting ``CP_CHI_F``, ``CP_GAMMA_MIN/MAX``."""
+    gp[CP_SIN_CHI_F] = math.sin(gp[CP_CHI_F])
+    gp[CP_COS_CHI_F] = math.cos(gp[CP_CHI_F])
+    gp[CP_SIN_GAMMA_MIN] = math.sin(gp[CP_GAMMA_MIN])
+    gp[CP_SIN_GAMMA_MAX] = math.sin(gp[CP_GAMMA_MAX])
+
+
+@njit(cache=True, error_model="numpy")
+def _hac_center(gp: np.ndarray) -> tuple[float, float]:
+    """``ground_track.hac_center_on_course`` of the planned HAC, with the stored final-course trig."""
+    d_rf = gp[CP_TURN_DIR] * gp[CP_RF]
+    return gp[CP_X_HAC] - d_rf * gp[CP_SIN_CHI_F], gp[CP_Y_HAC] + d_rf * gp[CP_COS_CHI_F]
+
+
+@njit(cache=True, error_model="numpy")
 def final_line_coordinates(xr: float, yr: float, gp: np.ndarray) -> tuple[float, float]:
     """Along-track distance still to go to the ALI and cross-track offset (right positive)
     from the final line through the ALI with course ``CP_CHI_F``."""
-    c = math.cos(gp[CP_CHI_F])
-    s = math.sin(gp[CP_CHI_F])
+    c = gp[CP_COS_CHI_F]
+    s = gp[CP_SIN_CHI_F]
     dx = gp[CP_X_ALI] - xr
     dy = gp[CP_Y_ALI] - yr
     return dx * c + dy * s, -(-dx * s + dy * c)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def init_cpcs_state(gs: np.ndarray, psih_guess: float, slope_q: float, slope_rf: float, slope_sb: float) -> None:
     """Reset the guidance state at TAEM start."""
     gs[:] = 0.0
@@ -137,7 +162,7 @@ def init_cpcs_state(gs: np.ndarray, psih_guess: float, slope_q: float, slope_rf:
     gs[CS_SLOPE_SB] = slope_sb
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def track_length_to_ali(x: np.ndarray, gs: np.ndarray, gp: np.ndarray, rwy: np.ndarray, g: float) -> float:
     """Planned ground-track length from the state to the ALI, ``s_total`` of Eq. 36.
 
@@ -155,7 +180,7 @@ def track_length_to_ali(x: np.ndarray, gs: np.ndarray, gp: np.ndarray, rwy: np.n
         return spiral_arc_length(gp[CP_RF], gp[CP_R2], max(gs[CS_PSIH], 0.0)) + s4
     xd, yd = runway_velocity(x, rwy)
     chi = math.atan2(yd, xd)
-    xc, yc = hac_center_on_course(gp[CP_X_HAC], gp[CP_Y_HAC], gp[CP_RF], gp[CP_TURN_DIR], gp[CP_CHI_F])
+    xc, yc = _hac_center(gp)
     chi_tan, l_tan, psih_t, _, ok = hac_tangency(
         xr, yr, xc, yc, gp[CP_RF], gp[CP_R2], gp[CP_TURN_DIR], gp[CP_CHI_F], gs[CS_PSIH]
     )
@@ -166,12 +191,12 @@ def track_length_to_ali(x: np.ndarray, gs: np.ndarray, gp: np.ndarray, rwy: np.n
     return s1 + s2 + spiral_arc_length(gp[CP_RF], gp[CP_R2], psih_t) + s4
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _clamp(v: float, lo: float, hi: float) -> float:
     return lo if v < lo else (hi if v > hi else v)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def lateral_command(
     x: np.ndarray, gs: np.ndarray, gp: np.ndarray, rwy: np.ndarray, g: float, bank_max: float, bank_rate: float
 ) -> float:
@@ -189,7 +214,7 @@ def lateral_command(
     d = gp[CP_TURN_DIR]
     rf = gp[CP_RF]
     r2 = gp[CP_R2]
-    xc, yc = hac_center_on_course(gp[CP_X_HAC], gp[CP_Y_HAC], rf, d, gp[CP_CHI_F])
+    xc, yc = _hac_center(gp)
     if gs[CS_PHASE] == PHASE_ACQUISITION:
         chi_tan, l_tan, psih_t, _, ok = hac_tangency(xr, yr, xc, yc, rf, r2, d, gp[CP_CHI_F], gs[CS_PSIH])
         r_t = spiral_radius(rf, r2, psih_t)
@@ -225,12 +250,12 @@ def lateral_command(
             return d * _clamp(phi, 0.0, min(bank_max, gp[CP_HAC_BANK_MAX]))
     # pre-final: PD on the cross-range to the line through the ALI (Eq. 39)
     _, cross = final_line_coordinates(xr, yr, gp)
-    cross_rate = -xd * math.sin(gp[CP_CHI_F]) + yd * math.cos(gp[CP_CHI_F])
+    cross_rate = -xd * gp[CP_SIN_CHI_F] + yd * gp[CP_COS_CHI_F]
     phi = -gp[CP_PF_KY] * cross - gp[CP_PF_KYD] * cross_rate
     return _clamp(phi, -gp[CP_PF_BANK_MAX], gp[CP_PF_BANK_MAX])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def update_aero_correction(
     x: np.ndarray,
     act: np.ndarray,
@@ -261,7 +286,7 @@ def update_aero_correction(
     p[VP_CL_SCALE] = gs[CS_Z_LD] * gs[CS_Z_D]  # Eq. 45
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def nominal_speedbrake(gs: np.ndarray, gp: np.ndarray) -> float:
     """Nominal deflection of Eq. 25-26 along the flight.
 
@@ -280,51 +305,103 @@ def nominal_speedbrake(gs: np.ndarray, gp: np.ndarray) -> float:
     return gp[CP_DSB_NOM]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _lift_residual(
     alpha: float,
-    mach: float,
+    i_mach: int,
+    t_mach: float,
     dsb_act: float,
     dsb_nom: float,
-    qdot_des: float,
-    g1: float,
-    k_acc: float,
-    cos_bank: float,
-    q: float,
-    v: float,
-    gam: float,
-    g: float,
-    r: float,
-    gs: np.ndarray,
-    gp: np.ndarray,
-    onboard: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    con: tuple[float, float, float, float, float, float, float, float, float, float, float, float],
+    alpha_grid: np.ndarray,
+    aero_table: np.ndarray,
 ) -> tuple[float, float]:
     """Lift acceleration at ``alpha`` minus the lift command of Eq. 19-23 evaluated with the
-    drag at ``alpha``; also returns that command's reference flight-path angle."""
-    p, mach_grid, alpha_grid, aero_table, _ = onboard
-    cx0, cz0, dcx, dcz = coefficient_layers(mach, alpha, mach_grid, alpha_grid, aero_table)
+    drag at ``alpha``; also returns that command's reference flight-path angle.
+
+    ``con`` holds what does not depend on alpha, computed once per law call by
+    ``cpcs_commands``: ``(k_cl, k_cd, 2 q / V, qdot_des, g1, sin(gamma_min), sin(gamma_max),
+    prefinal blend weight, gamma_ALI, c0, c1, n_acc^2)`` with the lift command of Eq. 22-23
+    written ``c0 + c1 gamma_ref`` (the flight-path angle folded into c0) and ``n_acc`` the
+    load-factor limit as an acceleration.  ``(i_mach, t_mach)`` is the Mach cell.
+    """
+    k_cl, k_cd, two_q_v, qdot_des, g1, s_lo, s_hi, w_blend, gamma_ali, c0, c1, n_acc_sq = con
+    cx0, cz0, dcx, dcz = coefficient_layers_in_mach_cell(i_mach, t_mach, alpha, alpha_grid, aero_table)
     sa = math.sin(alpha)
     ca = math.cos(alpha)
     cl = (cx0 + dcx * dsb_act) * sa - (cz0 + dcz * dsb_act) * ca  # Eq. 9-11 at the actual deflection
     cd = -(cx0 + dcx * dsb_nom) * ca - (cz0 + dcz * dsb_nom) * sa  # Eq. 9-12 at the nominal one (Eq. 25)
-    drag_acc = k_acc * cd * p[VP_CD_SCALE]
-    f1 = 2.0 * q * drag_acc / v  # Eq. 19
-    s = _clamp((qdot_des + f1) / g1, math.sin(gp[CP_GAMMA_MIN]), math.sin(gp[CP_GAMMA_MAX]))  # Eq. 21
+    drag_acc = k_cd * cd
+    s = _clamp((qdot_des + two_q_v * drag_acc) / g1, s_lo, s_hi)  # Eq. 19 and 21
     gamma_ref = math.asin(s)
-    if gs[CS_PHASE] == PHASE_PREFINAL and gp[CP_PF_GAMMA_BLEND] > 0.0:
+    if w_blend > 0.0:
         # optional: on the outer glide slope fly the ALI flight-path angle, the speedbrake PI of
         # Eq. 26 holding qbar (the split of the approach-and-landing phase it hands over to)
-        w = gp[CP_PF_GAMMA_BLEND]
-        gamma_ref = (1.0 - w) * gamma_ref + w * gp[CP_GAMMA_ALI]
-    # Eq. 22-23 (the V cos(gamma)/r term of Eq. 5 kept; rotation neglected as in the paper)
-    lift_cmd = v / cos_bank * ((gamma_ref - gam) / gp[CP_TAU_GAMMA] + g * math.cos(gam) / v - v * math.cos(gam) / r)
+        gamma_ref = (1.0 - w_blend) * gamma_ref + w_blend * gamma_ali
+    lift_cmd = c0 + c1 * gamma_ref  # Eq. 22-23
     # load-factor protection on the total aerodynamic load sqrt(L^2 + D^2) (the n of the limit)
-    n_acc = 0.97 * gp[CP_NMAX_G] * 9.81
-    lift_cmd = _clamp(lift_cmd, 0.0, math.sqrt(max(n_acc * n_acc - drag_acc * drag_acc, 0.0)))
-    return k_acc * cl * p[VP_CL_SCALE] - lift_cmd, gamma_ref
+    lift_cmd = _clamp(lift_cmd, 0.0, math.sqrt(max(n_acc_sq - drag_acc * drag_acc, 0.0)))
+    return k_cl * cl - lift_cmd, gamma_ref
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def _bracketed_alpha(
+    a0: float,
+    a_min: float,
+    a_max: float,
+    i_m: int,
+    t_m: float,
+    dsb_act: float,
+    dsb_nom: float,
+    con: tuple[float, float, float, float, float, float, float, float, float, float, float, float],
+    alpha_grid: np.ndarray,
+    aero_table: np.ndarray,
+) -> tuple[float, float, float]:
+    """Root of ``_lift_residual`` in alpha by a bracket around ``a0`` (widened until the residual
+    changes sign or the alpha limits are reached) and Illinois steps (bracketed regula falsi:
+    superlinear, never leaves the bracket).  Returns alpha, its gamma_ref and the bracket's slope."""
+    width = 0.01
+    lo = max(a0 - width, a_min)
+    hi = min(a0 + width, a_max)
+    r_lo, g_lo = _lift_residual(lo, i_m, t_m, dsb_act, dsb_nom, con, alpha_grid, aero_table)
+    r_hi, g_hi = _lift_residual(hi, i_m, t_m, dsb_act, dsb_nom, con, alpha_grid, aero_table)
+    while r_lo > 0.0 and lo > a_min:
+        hi, r_hi, g_hi = lo, r_lo, g_lo
+        width *= 3.0
+        lo = max(hi - width, a_min)
+        r_lo, g_lo = _lift_residual(lo, i_m, t_m, dsb_act, dsb_nom, con, alpha_grid, aero_table)
+    while r_hi < 0.0 and hi < a_max:
+        lo, r_lo, g_lo = hi, r_hi, g_hi
+        width *= 3.0
+        hi = min(lo + width, a_max)
+        r_hi, g_hi = _lift_residual(hi, i_m, t_m, dsb_act, dsb_nom, con, alpha_grid, aero_table)
+    slope = (r_hi - r_lo) / (hi - lo) if hi > lo else 0.0
+    if r_lo >= 0.0:
+        return lo, g_lo, slope
+    if r_hi <= 0.0:
+        return hi, g_hi, slope
+    side = 0
+    alpha = lo
+    gamma_ref = g_lo
+    for _ in range(30):
+        alpha = (lo * r_hi - hi * r_lo) / (r_hi - r_lo)
+        r_mid, gamma_ref = _lift_residual(alpha, i_m, t_m, dsb_act, dsb_nom, con, alpha_grid, aero_table)
+        if abs(r_mid) < LIFT_RESIDUAL_TOL_MPS2 or hi - lo < 1e-8:
+            break
+        if r_mid > 0.0:
+            hi, r_hi = alpha, r_mid
+            if side == 1:
+                r_lo *= 0.5
+            side = 1
+        else:
+            lo, r_lo = alpha, r_mid
+            if side == -1:
+                r_hi *= 0.5
+            side = -1
+    return alpha, gamma_ref, slope
+
+
+@njit(cache=True, error_model="numpy")
 def cpcs_commands(
     x: np.ndarray,
     act: np.ndarray,
@@ -359,7 +436,11 @@ def cpcs_commands(
     # lift-limited bank: never bank beyond what the available lift (a fraction CP_LIFT_MARGIN of
     # the lift at alpha_max, and the load-factor limit) can hold in a level turn; without this a
     # fast HAC entry saturates alpha and the vehicle falls out of the turn
-    cl_max, _ = lift_drag_coefficients(v / a, p[VP_ALPHA_MAX_RAD], act[2], mach_grid, alpha_grid, aero_table)
+    mach = v / a
+    i_m, t_m = grid_position(mach_grid, mach)  # the Mach cell, found once for every lookup below
+    a_max = p[VP_ALPHA_MAX_RAD]
+    cx0, cz0, dcx, dcz = coefficient_layers_in_mach_cell(i_m, t_m, a_max, alpha_grid, aero_table)
+    cl_max = (cx0 + dcx * act[2]) * math.sin(a_max) - (cz0 + dcz * act[2]) * math.cos(a_max)  # Eq. 9-11
     lift_avail = min(cl_max * p[VP_CL_SCALE] * q * p[VP_SREF_M2] / p[VP_MASS_KG], gp[CP_NMAX_G] * 9.81)
     lift_avail *= gp[CP_LIFT_MARGIN]
     if lift_avail > 0.0:
@@ -378,7 +459,6 @@ def cpcs_commands(
     # the drag at the previous alpha instead closes a one-step loop whose gain exceeds 1 at
     # high speed and bank (dalpha_cmd/dalpha ~ -9 at Mach 1.2 and 65 deg), a limit cycle.
     dsb_nom = nominal_speedbrake(gs, gp)
-    mach = v / a
     zeta = gp[CP_ZETA]
     om = gp[CP_OMEGA]
     qdot_des = 2.0 * zeta * om * e + om * om * gs[CS_QINT]  # Eq. 20
@@ -387,58 +467,59 @@ def cpcs_commands(
     g1 = -q * v / SCALE_HEIGHT_M - 2.0 * q * g / v
     k_acc = q * p[VP_SREF_M2] / p[VP_MASS_KG]
     cos_bank = max(math.cos(act[1]), 0.17)
-    a_min = p[VP_ALPHA_MIN_RAD]
-    a_max = p[VP_ALPHA_MAX_RAD]
-    # bracket the root around the previous command (it moves little between samples), widening
-    # the bracket until the residual changes sign or the alpha limits are reached
-    a0 = _clamp(gs[CS_ALPHA_CMD] if gs[CS_ALPHA_CMD] > 0.0 else 0.2, a_min, a_max)
-    width = 0.02
-    lo = max(a0 - width, a_min)
-    hi = min(a0 + width, a_max)
-    r_lo, _ = _lift_residual(lo, mach, act[2], dsb_nom, qdot_des, g1, k_acc, cos_bank, q, v, gam, g, r, gs, gp, onboard)
-    r_hi, _ = _lift_residual(hi, mach, act[2], dsb_nom, qdot_des, g1, k_acc, cos_bank, q, v, gam, g, r, gs, gp, onboard)
-    while r_lo > 0.0 and lo > a_min:
-        hi, r_hi = lo, r_lo
-        width *= 3.0
-        lo = max(hi - width, a_min)
-        r_lo, _ = _lift_residual(
-            lo, mach, act[2], dsb_nom, qdot_des, g1, k_acc, cos_bank, q, v, gam, g, r, gs, gp, onboard
-        )
-    while r_hi < 0.0 and hi < a_max:
-        lo, r_lo = hi, r_hi
-        width *= 3.0
-        hi = min(lo + width, a_max)
-        r_hi, _ = _lift_residual(
-            hi, mach, act[2], dsb_nom, qdot_des, g1, k_acc, cos_bank, q, v, gam, g, r, gs, gp, onboard
-        )
-    if r_lo >= 0.0:
-        alpha = lo
-    elif r_hi <= 0.0:
-        alpha = hi
-    else:
-        # Illinois (bracketed regula falsi): superlinear, never leaves the bracket
-        side = 0
-        alpha = lo
-        for _ in range(30):
-            alpha = (lo * r_hi - hi * r_lo) / (r_hi - r_lo)
-            r_mid, _ = _lift_residual(
-                alpha, mach, act[2], dsb_nom, qdot_des, g1, k_acc, cos_bank, q, v, gam, g, r, gs, gp, onboard
-            )
-            if abs(r_mid) < 1e-7 or hi - lo < 1e-8:
-                break
-            if r_mid > 0.0:
-                hi, r_hi = alpha, r_mid
-                if side == 1:
-                    r_lo *= 0.5
-                side = 1
-            else:
-                lo, r_lo = alpha, r_mid
-                if side == -1:
-                    r_hi *= 0.5
-                side = -1
-    _, gamma_ref = _lift_residual(
-        alpha, mach, act[2], dsb_nom, qdot_des, g1, k_acc, cos_bank, q, v, gam, g, r, gs, gp, onboard
+    cos_gam = math.cos(gam)
+    # Eq. 22-23 (the V cos(gamma)/r term of Eq. 5 kept; rotation neglected as in the paper):
+    # lift_cmd = V / cos(bank) * ((gamma_ref - gamma) / tau + g cos(gamma) / V - V cos(gamma) / r)
+    c1 = v / (cos_bank * gp[CP_TAU_GAMMA])
+    c0 = v / cos_bank * (g * cos_gam / v - v * cos_gam / r) - c1 * gam
+    w_blend = gp[CP_PF_GAMMA_BLEND] if gs[CS_PHASE] == PHASE_PREFINAL else 0.0
+    n_acc = 0.97 * gp[CP_NMAX_G] * 9.81
+    con = (
+        k_acc * p[VP_CL_SCALE],
+        k_acc * p[VP_CD_SCALE],
+        2.0 * q / v,
+        qdot_des,
+        g1,
+        gp[CP_SIN_GAMMA_MIN],
+        gp[CP_SIN_GAMMA_MAX],
+        w_blend,
+        gp[CP_GAMMA_ALI],
+        c0,
+        c1,
+        n_acc * n_acc,
     )
+    dsb_act = act[2]
+    a_min = p[VP_ALPHA_MIN_RAD]
+    # the root moves little between samples: secant steps from the previous command with the
+    # previous slope converge in two or three evaluations; if they do not (a table kink, a
+    # limit, a first call), the bracketed Illinois search below takes over
+    a0 = _clamp(gs[CS_ALPHA_CMD] if gs[CS_ALPHA_CMD] > 0.0 else 0.2, a_min, a_max)
+    r0, gamma_ref = _lift_residual(a0, i_m, t_m, dsb_act, dsb_nom, con, alpha_grid, aero_table)
+    alpha = a0
+    slope = gs[CS_LIFT_SLOPE]
+    solved = abs(r0) < LIFT_RESIDUAL_TOL_MPS2
+    if slope > 0.0:
+        for _ in range(4):
+            if solved:
+                break
+            a1 = _clamp(a0 - r0 / slope, a_min, a_max)
+            if a1 == a0:  # pinned at an alpha limit with the command beyond it
+                solved = True
+                break
+            r1, g1_ref = _lift_residual(a1, i_m, t_m, dsb_act, dsb_nom, con, alpha_grid, aero_table)
+            if abs(r1) > 0.25 * abs(r0):
+                break  # not converging fast: leave it to the bracketed search
+            if a1 != a0 and r1 != r0:
+                slope_new = (r1 - r0) / (a1 - a0)
+                if slope_new > 0.0:
+                    slope = slope_new
+            a0, r0, alpha, gamma_ref = a1, r1, a1, g1_ref
+            solved = abs(r1) < LIFT_RESIDUAL_TOL_MPS2 or (a1 == a_max and r1 < 0.0) or (a1 == a_min and r1 > 0.0)
+    if not solved:
+        alpha, gamma_ref, slope = _bracketed_alpha(
+            a0, a_min, a_max, i_m, t_m, dsb_act, dsb_nom, con, alpha_grid, aero_table
+        )
+    gs[CS_LIFT_SLOPE] = slope
     gs[CS_GAMMA_REF] = gamma_ref
     gs[CS_ALPHA_CMD] = alpha
     # speedbrake (Eq. 26): a larger deflection lowers qbar, hence the minus signs

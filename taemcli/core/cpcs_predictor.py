@@ -36,7 +36,7 @@ from taemcli.core.cpcs_laws import (
     track_length_to_ali,
 )
 from taemcli.core.eom import rate_limited, rk4_step_ramped
-from taemcli.core.frames import runway_velocity
+from taemcli.core.frames import rk4_ground_distance, runway_velocity
 from taemcli.core.vehicle import (
     VP_ALPHA_MAX_RAD,
     VP_ALPHA_MIN_RAD,
@@ -77,20 +77,34 @@ PRED_X = 1  # 6 state columns follow
 N_PRED_COLS = 10  # t, 6 states, alpha, bank, speedbrake
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def apply_rate_limits(
     cmd: np.ndarray,
     act: np.ndarray,
     p: np.ndarray,
     dt: float,
+    steps_left: int = 1,
 ) -> None:
-    """Actuator model: rate and magnitude limits of alpha, bank and speedbrake (in place)."""
-    act[0] = rate_limited(cmd[0], act[0], p[VP_ALPHA_RATE_RAD_S], dt, p[VP_ALPHA_MIN_RAD], p[VP_ALPHA_MAX_RAD])
-    act[1] = rate_limited(cmd[1], act[1], p[VP_BANK_RATE_RAD_S], dt, -p[VP_BANK_MAX_RAD], p[VP_BANK_MAX_RAD])
-    act[2] = rate_limited(cmd[2], act[2], p[VP_DSB_RATE_RAD_S], dt, p[VP_DSB_MIN_RAD], p[VP_DSB_MAX_RAD])
+    """Actuator model: rate and magnitude limits of alpha, bank and speedbrake (in place).
+
+    Between two guidance-law samples each actuator travels in a straight line, at constant rate,
+    to the rate-limited command: after a sample it is ``steps_left`` integration steps of ``dt``
+    from the next one and moves ``1/steps_left`` of the way to
+    ``rate_limited(cmd, act, rate, steps_left*dt)``.  Stepping this from every sub-step gives
+    the same straight line whatever the step, so the actuator history (hence the trajectory)
+    does not depend on the integration step, only on the law period.
+    """
+    span = dt * steps_left
+    k = 1.0 / steps_left
+    target = rate_limited(cmd[0], act[0], p[VP_ALPHA_RATE_RAD_S], span, p[VP_ALPHA_MIN_RAD], p[VP_ALPHA_MAX_RAD])
+    act[0] += k * (target - act[0])
+    target = rate_limited(cmd[1], act[1], p[VP_BANK_RATE_RAD_S], span, -p[VP_BANK_MAX_RAD], p[VP_BANK_MAX_RAD])
+    act[1] += k * (target - act[1])
+    target = rate_limited(cmd[2], act[2], p[VP_DSB_RATE_RAD_S], span, p[VP_DSB_MIN_RAD], p[VP_DSB_MAX_RAD])
+    act[2] += k * (target - act[2])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def predict_range_to_ali(
     x0: np.ndarray,
     act0: np.ndarray,
@@ -136,19 +150,18 @@ def predict_range_to_ali(
     t = 0.0
     rows = 0
     cap = traj.shape[0]
-    xd, yd = runway_velocity(x, rwy)
-    vh0 = math.sqrt(xd * xd + yd * yd)
     # the laws are sampled at the same period as in the closed loop, whatever the integration
     # step: the sample rate is part of the guided system, the step only of its integration
     k_law = max(1, int(round(cfg[CFG_LAW_DT] / dt))) if cfg[CFG_LAW_DT] > 0.0 else 1
     law_dt = k_law * dt
     step = 0
     while t < cfg[CFG_T_MAX]:
-        if step % k_law == 0:
+        sub = step % k_law
+        if sub == 0:
             cpcs_commands(x, act, gs, gp, onboard, rwy, law_dt, cmd)
         step += 1
         act_prev[:] = act
-        apply_rate_limits(cmd, act, p, dt)
+        apply_rate_limits(cmd, act, p, dt, k_law - sub)
         if rows < cap:
             traj[rows, 0] = t
             for i in range(6):
@@ -158,8 +171,7 @@ def predict_range_to_ali(
             traj[rows, 9] = act[2]
             rows += 1
         rk4_step_ramped(x, act_prev, act, dt, onboard, work, xn)
-        xd, yd = runway_velocity(xn, rwy)
-        vh1 = math.sqrt(xd * xd + yd * yd)
+        ds = rk4_ground_distance(work, dt, rwy)
         h0 = x[0] - p[VP_RADIUS_M]
         h1 = xn[0] - p[VP_RADIUS_M]
         if not (h1 == h1) or xn[3] < 20.0:
@@ -168,7 +180,7 @@ def predict_range_to_ali(
             f = (h0 - h_ali) / (h0 - h1) if h0 > h1 else 1.0
             for i in range(6):
                 x[i] = x[i] + f * (xn[i] - x[i])
-            s_flown += f * dt * 0.5 * (vh0 + vh1)
+            s_flown += f * ds
             t += f * dt
             if rows < cap:
                 traj[rows, 0] = t
@@ -180,14 +192,13 @@ def predict_range_to_ali(
                 rows += 1
             g = p[VP_MU_M3_S2] / (x[0] * x[0])
             return track_length_to_ali(x, gs, gp, rwy, g), s_flown, t, rows
-        s_flown += dt * 0.5 * (vh0 + vh1)
-        vh0 = vh1
+        s_flown += ds
         t += dt
         x[:] = xn
     return math.nan, s_flown, t, rows
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def secant_next(xa: float, fa: float, slope: float, lo: float, hi: float) -> float:
     """Next iterate of Eq. 41, ``x - f(x) / slope``, clamped to [lo, hi].
 
@@ -202,7 +213,7 @@ def secant_next(xa: float, fa: float, slope: float, lo: float, hi: float) -> flo
     return xb
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def secant_slope(xa: float, fa: float, xb: float, fb: float, slope: float) -> float:
     """Secant slope through two evaluations; keeps ``slope`` when they cannot define one."""
     if xb != xa and fb != fa:
@@ -212,7 +223,7 @@ def secant_slope(xa: float, fa: float, xb: float, fb: float, slope: float) -> fl
     return slope
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _secant(
     k: int,
     lo: float,
@@ -276,7 +287,7 @@ def _secant(
     return best_f, n, at_bound
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _scan(
     k: int,
     lo: float,
@@ -300,18 +311,22 @@ def _scan(
     """
     best_x = gp[k]
     best_f = f_now
+    n = 0
     for i in range(n_points):
         v = lo + (hi - lo) * i / (n_points - 1)
+        if v == best_x:
+            continue  # the current value (often the bound the secant stopped at): f_now is its error
         gp[k] = v
         f, _, _, _ = predict_range_to_ali(x0, act0, gs, gp, onboard, rwy, cfg, traj)
+        n += 1
         if f == f and abs(f) < abs(best_f):
             best_f = f
             best_x = v
     gp[k] = best_x
-    return best_f, n_points
+    return best_f, n
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def cpcs_correct(
     x: np.ndarray,
     act: np.ndarray,

@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
-from taemcli.core.aero import lift_drag_coefficients
+from taemcli.core.aero import coefficient_layers, lift_drag_coefficients
 from taemcli.core.atmosphere import atmosphere
 from taemcli.core.constants import G0_MPS2, GAMMA_AIR
 from taemcli.core.vehicle import (
@@ -38,7 +38,7 @@ PSI_ = 5
 __all__ = ["GAMMA_AIR", "aero_accelerations", "rk4_step", "rk4_step_ramped", "state_derivative"]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def aero_accelerations(
     x: np.ndarray,
     alpha: float,
@@ -68,7 +68,67 @@ def aero_accelerations(
     return k * cl, k * cd, qbar, mach, cl, cd
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def _derivative_with_control_trig(
+    x: np.ndarray,
+    alpha: float,
+    sin_alpha: float,
+    cos_alpha: float,
+    sin_sigma: float,
+    cos_sigma: float,
+    dsb: float,
+    vehicle: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    dxdt: np.ndarray,
+) -> None:
+    """``state_derivative`` with the sines and cosines of alpha and bank given.
+
+    RK4 evaluates the derivative at three control points per step (start, middle, end) but four
+    times; passing the control trigonometry in saves a quarter of it, and the aero lookup is
+    inlined here so that the (Mach, alpha) table cell is found once per evaluation.
+    """
+    p, mach_grid, alpha_grid, aero_table, atm_table = vehicle
+    r = x[R_]
+    phi = x[PHI_]
+    v = x[V_]
+    gam = x[GAMMA_]
+    psi = x[PSI_]
+    # lift and drag accelerations (Eq. 7-12), as in aero_accelerations
+    rho, a = atmosphere(r - p[VP_RADIUS_M], atm_table)
+    k = 0.5 * rho * p[VP_RHO_SCALE] * v * v * p[VP_SREF_M2] / p[VP_MASS_KG]
+    cx0, cz0, dcx, dcz = coefficient_layers(v / a, alpha, mach_grid, alpha_grid, aero_table)
+    cx = cx0 + dcx * dsb
+    cz = cz0 + dcz * dsb
+    lift = k * p[VP_CL_SCALE] * (cx * sin_alpha - cz * cos_alpha)
+    drag = k * p[VP_CD_SCALE] * (-cx * cos_alpha - cz * sin_alpha)
+    om = p[VP_OMEGA_RAD_S]
+    mu = p[VP_MU_M3_S2]
+    sg = math.sin(gam)
+    cg = math.cos(gam)
+    sp = math.sin(psi)
+    cp = math.cos(psi)
+    sf = math.sin(phi)
+    cf = math.cos(phi)
+    inv_r = 1.0 / r
+    inv_v = 1.0 / v
+    dxdt[R_] = v * sg  # Eq. 1
+    dxdt[THETA_] = v * cg * sp * inv_r / cf  # Eq. 2
+    dxdt[PHI_] = v * cg * cp * inv_r  # Eq. 3
+    dxdt[V_] = -drag - mu * sg * inv_r * inv_r + om * om * r * cf * (sg * cf - cg * sf * cp)  # Eq. 4
+    dxdt[GAMMA_] = (  # Eq. 5
+        lift * cos_sigma
+        + (v * v - mu * inv_r) * (cg * inv_r)
+        + 2.0 * om * v * cf * sp
+        + om * om * r * cf * (cg * cf + sg * cp * sf)
+    ) * inv_v
+    dxdt[PSI_] = (  # Eq. 6
+        lift * sin_sigma / cg
+        + v * v * cg * sp * (sf / cf) * inv_r
+        - 2.0 * om * v * ((sg / cg) * cp * cf - sf)
+        + om * om * r / cg * sp * sf * cf
+    ) * inv_v
+
+
+@njit(cache=True, error_model="numpy")
 def state_derivative(
     x: np.ndarray,
     alpha: float,
@@ -78,39 +138,12 @@ def state_derivative(
     dxdt: np.ndarray,
 ) -> None:
     """Write the time derivative of ``x`` (Eq. 1-6, rotating-Earth terms included) into ``dxdt``."""
-    p = vehicle[0]
-    lift, drag, _, _, _, _ = aero_accelerations(x, alpha, dsb, vehicle)
-    r = x[R_]
-    phi = x[PHI_]
-    v = x[V_]
-    gam = x[GAMMA_]
-    psi = x[PSI_]
-    om = p[VP_OMEGA_RAD_S]
-    mu = p[VP_MU_M3_S2]
-    sg = math.sin(gam)
-    cg = math.cos(gam)
-    sp = math.sin(psi)
-    cp = math.cos(psi)
-    sf = math.sin(phi)
-    cf = math.cos(phi)
-    ss = math.sin(sigma)
-    cs = math.cos(sigma)
-    dxdt[R_] = v * sg  # Eq. 1
-    dxdt[THETA_] = v * cg * sp / (r * cf)  # Eq. 2
-    dxdt[PHI_] = v * cg * cp / r  # Eq. 3
-    dxdt[V_] = -drag - mu * sg / (r * r) + om * om * r * cf * (sg * cf - cg * sf * cp)  # Eq. 4
-    dxdt[GAMMA_] = (  # Eq. 5
-        lift * cs + (v * v - mu / r) * (cg / r) + 2.0 * om * v * cf * sp + om * om * r * cf * (cg * cf + sg * cp * sf)
-    ) / v
-    dxdt[PSI_] = (  # Eq. 6
-        lift * ss / cg
-        + v * v * cg * sp * (sf / cf) / r
-        - 2.0 * om * v * ((sg / cg) * cp * cf - sf)
-        + om * om * r / cg * sp * sf * cf
-    ) / v
+    _derivative_with_control_trig(
+        x, alpha, math.sin(alpha), math.cos(alpha), math.sin(sigma), math.cos(sigma), dsb, vehicle, dxdt
+    )
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rk4_step(
     x: np.ndarray,
     alpha: float,
@@ -131,21 +164,25 @@ def rk4_step(
     k3 = work[2]
     k4 = work[3]
     tmp = work[4]
-    state_derivative(x, alpha, sigma, dsb, vehicle, k1)
+    sa = math.sin(alpha)
+    ca = math.cos(alpha)
+    ss = math.sin(sigma)
+    cs = math.cos(sigma)
+    _derivative_with_control_trig(x, alpha, sa, ca, ss, cs, dsb, vehicle, k1)
     for i in range(6):
         tmp[i] = x[i] + 0.5 * dt * k1[i]
-    state_derivative(tmp, alpha, sigma, dsb, vehicle, k2)
+    _derivative_with_control_trig(tmp, alpha, sa, ca, ss, cs, dsb, vehicle, k2)
     for i in range(6):
         tmp[i] = x[i] + 0.5 * dt * k2[i]
-    state_derivative(tmp, alpha, sigma, dsb, vehicle, k3)
+    _derivative_with_control_trig(tmp, alpha, sa, ca, ss, cs, dsb, vehicle, k3)
     for i in range(6):
         tmp[i] = x[i] + dt * k3[i]
-    state_derivative(tmp, alpha, sigma, dsb, vehicle, k4)
+    _derivative_with_control_trig(tmp, alpha, sa, ca, ss, cs, dsb, vehicle, k4)
     for i in range(6):
         x_next[i] = x[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rk4_step_ramped(
     x: np.ndarray,
     act0: np.ndarray,
@@ -169,27 +206,35 @@ def rk4_step_ramped(
     a_mid = 0.5 * (act0[0] + act1[0])
     s_mid = 0.5 * (act0[1] + act1[1])
     d_mid = 0.5 * (act0[2] + act1[2])
-    state_derivative(x, act0[0], act0[1], act0[2], vehicle, k1)
+    _derivative_with_control_trig(
+        x, act0[0], math.sin(act0[0]), math.cos(act0[0]), math.sin(act0[1]), math.cos(act0[1]), act0[2], vehicle, k1
+    )
     for i in range(6):
         tmp[i] = x[i] + 0.5 * dt * k1[i]
-    state_derivative(tmp, a_mid, s_mid, d_mid, vehicle, k2)
+    sa = math.sin(a_mid)
+    ca = math.cos(a_mid)
+    ss = math.sin(s_mid)
+    cs = math.cos(s_mid)
+    _derivative_with_control_trig(tmp, a_mid, sa, ca, ss, cs, d_mid, vehicle, k2)
     for i in range(6):
         tmp[i] = x[i] + 0.5 * dt * k2[i]
-    state_derivative(tmp, a_mid, s_mid, d_mid, vehicle, k3)
+    _derivative_with_control_trig(tmp, a_mid, sa, ca, ss, cs, d_mid, vehicle, k3)
     for i in range(6):
         tmp[i] = x[i] + dt * k3[i]
-    state_derivative(tmp, act1[0], act1[1], act1[2], vehicle, k4)
+    _derivative_with_control_trig(
+        tmp, act1[0], math.sin(act1[0]), math.cos(act1[0]), math.sin(act1[1]), math.cos(act1[1]), act1[2], vehicle, k4
+    )
     for i in range(6):
         x_next[i] = x[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def load_factor_g(lift_acc: float, drag_acc: float) -> float:
     """Aerodynamic load factor sqrt(L^2 + D^2) / (m g0), in g."""
     return math.sqrt(lift_acc * lift_acc + drag_acc * drag_acc) / G0_MPS2
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rate_limited(command: float, actual: float, rate_max: float, dt: float, lo: float, hi: float) -> float:
     """Move ``actual`` toward ``command`` by at most ``rate_max*dt``, then clamp to [lo, hi]."""
     step = command - actual

@@ -18,32 +18,32 @@ from numba import njit
 TWO_PI = 2.0 * math.pi
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def spiral_radius(rf: float, r2: float, psih: float) -> float:
     """HAC radius with ``psih`` of turn to go (Eq. 33)."""
     return rf + r2 * psih * psih
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def spiral_arc_length(rf: float, r2: float, psih: float) -> float:
     """Arc length of the spiral HAC with ``psih`` of turn to go (Eq. 34)."""
     return rf * psih + r2 * psih * psih * psih / 3.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def hac_center(x_hac: float, y_ali: float, rf: float, turn_dir: float) -> tuple[float, float]:
     """Centre of the HAC: abeam the exit point, on the side of the turn."""
     return x_hac, y_ali + turn_dir * rf
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def hac_center_on_course(x_exit: float, y_exit: float, rf: float, turn_dir: float, chi_f: float) -> tuple[float, float]:
     """Centre of the HAC whose exit point is ``(x_exit, y_exit)`` with final course ``chi_f``:
     ``R_F`` to the right (right turn) or left of the exit course."""
     return x_exit - turn_dir * rf * math.sin(chi_f), y_exit + turn_dir * rf * math.cos(chi_f)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _nearest_turn(raw: float, ref: float) -> float:
     """The representative ``raw + 2*pi*k`` nearest to ``ref`` that is not below -pi/2."""
     k = math.floor((ref - raw) / TWO_PI + 0.5)
@@ -53,7 +53,7 @@ def _nearest_turn(raw: float, ref: float) -> float:
     return v
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def turn_to_go_at(px: float, py: float, xc: float, yc: float, turn_dir: float, chi_f: float, psih_ref: float) -> float:
     """Turn angle to go of a point on (or near) the HAC, from its bearing about the centre.
 
@@ -67,7 +67,7 @@ def turn_to_go_at(px: float, py: float, xc: float, yc: float, turn_dir: float, c
     return _nearest_turn(raw, psih_ref)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def hac_tangency(
     px: float,
     py: float,
@@ -122,7 +122,7 @@ def hac_tangency(
     return chi_tan, l_tan, psih, spiral_radius(rf, r2, psih), True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def acquisition_segments(
     dpsi_at: float, l_tan: float, v: float, gamma: float, bank_at: float, g: float
 ) -> tuple[float, float]:
@@ -138,7 +138,7 @@ def acquisition_segments(
     return s1, math.sqrt(a * a + b * b)  # Eq. 32
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def shuttle_range_to_go(
     px: float,
     py: float,

@@ -10,7 +10,7 @@ slope are continuous at every joint.
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def cubic_coefficients(h_i: float, q_i: float, h_j: float, q_j: float) -> tuple[float, float, float, float]:
     """Coefficients c1..c4 of Eq. 14-17 for the cubic joining (h_i, q_i) to (h_j, q_j)."""
     dh = h_i - h_j
@@ -21,7 +21,7 @@ def cubic_coefficients(h_i: float, q_i: float, h_j: float, q_j: float) -> tuple[
     return c1, c2, c3, c4
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _cubic(h: float, h_i: float, q_i: float, h_j: float, q_j: float) -> tuple[float, float]:
     if abs(h_i - h_j) < 1e-9:
         return q_j, 0.0
@@ -30,7 +30,7 @@ def _cubic(h: float, h_i: float, q_i: float, h_j: float, q_j: float) -> tuple[fl
     return c1 / 3.0 * d * d * d + c3 * h + c4, c1 * d * d + c3  # Eq. 13 and its slope
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def qbar_reference(
     h: float, h1: float, q1: float, h2: float, h3: float, q_level: float, h4: float, q4: float
 ) -> tuple[float, float]:

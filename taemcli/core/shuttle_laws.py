@@ -192,12 +192,12 @@ PHASE_HAC = 2
 PHASE_PREFINAL = 3
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _clamp(v: float, lo: float, hi: float) -> float:
     return lo if v < lo else (hi if v > hi else v)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def energy_line(gp: np.ndarray, k: int, dr: float) -> float:
     """Two-segment energy line starting at ``gp[k]`` (``SP_EN``, ``SP_ES``, ...) at range ``dr``."""
     if dr < gp[SP_EOW_SPT]:
@@ -205,7 +205,7 @@ def energy_line(gp: np.ndarray, k: int, dr: float) -> float:
     return gp[k + 2] + gp[k + 3] * dr
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def cubic_coefficients(pbrc: float, pbhc: float, pbgc: float, h_ali: float, t: float) -> tuple[float, float]:
     """C3, C4 of the altitude cubic (section 3): value and slope continuous at PBRC.
 
@@ -217,7 +217,7 @@ def cubic_coefficients(pbrc: float, pbhc: float, pbgc: float, h_ali: float, t: f
     return c3, c4
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def reference_altitude(gp: np.ndarray, dr: float) -> tuple[float, float]:
     """HREF and dHREF/dDR at range to go ``dr`` (section 3): linear beyond PBRC, cubic inside,
     the glide slope past the ALI (DR < 0)."""
@@ -231,7 +231,7 @@ def reference_altitude(gp: np.ndarray, dr: float) -> tuple[float, float]:
     return gp[SP_H_ALI] + t * dr + dr * dr * (c3 + c4 * dr), t + dr * (2.0 * c3 + 3.0 * c4 * dr)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def reference_qbar(gp: np.ndarray, dr: float) -> tuple[float, float]:
     """QBREF and dQBREF/dDR (section 3): linear from the ALI value at DR = 0 to the low level at
     DRQ1, linear up to the far level at DRQ2, constant beyond (the orbiter's shape)."""
@@ -245,13 +245,13 @@ def reference_qbar(gp: np.ndarray, dr: float) -> tuple[float, float]:
     return gp[SP_QB_ALI] + s * d, s if dr > 0.0 else 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def hac_exit_x(gs: np.ndarray, gp: np.ndarray) -> float:
     """XHAC, or XMEP once the minimum entry point is selected."""
     return gp[SP_X_MEP] if gs[SS_MEP] > 0.5 else gp[SP_X_HAC]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def ground_track(x: np.ndarray, gs: np.ndarray, gp: np.ndarray, rwy: np.ndarray, mach: float) -> None:
     """Range-to-go prediction of section 2 (``ground_track.shuttle_range_to_go``); writes PSHA,
     RTURN, RCIR, DPSAC, RPRED and DR.  The acquisition turn is predicted at PHAVG(Mach)."""
@@ -270,7 +270,7 @@ def ground_track(x: np.ndarray, gs: np.ndarray, gp: np.ndarray, rwy: np.ndarray,
     gs[SS_DR] = rpred + gp[SP_X_ALI]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _enter_phase(gs: np.ndarray, phase: float) -> None:
     gs[SS_PHASE] = phase
     n = int(gs[SS_SEQ_N])
@@ -279,7 +279,7 @@ def _enter_phase(gs: np.ndarray, phase: float) -> None:
         gs[SS_SEQ_N] = n + 1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def init_shuttle_state(gs: np.ndarray, gp: np.ndarray, ysgn: float, overhead: bool, qbar0: float) -> None:
     """Reset the guidance state at TAEM start: phase 1 (acquisition), HAC on side ``ysgn``."""
     gs[:] = 0.0
@@ -295,13 +295,13 @@ def init_shuttle_state(gs: np.ndarray, gp: np.ndarray, ysgn: float, overhead: bo
     _enter_phase(gs, PHASE_ACQUISITION)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _median(a: float, b: float, c: float) -> float:
     """MIDVAL of the Level C text: the middle of three values (a clamp when b <= c)."""
     return max(min(a, b), min(max(a, b), c))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _profiles(gs: np.ndarray, gp: np.ndarray, h: float, v: float, vh: float, qbar: float, dtg: float) -> None:
     """Reference profiles of section 3 and the in-HAC RF adjustment of section 2."""
     dr = gs[SS_DR]
@@ -327,7 +327,7 @@ def _profiles(gs: np.ndarray, gp: np.ndarray, h: float, v: float, vh: float, qba
     gs[SS_QBD] = gp[SP_CDEQD] * gs[SS_QBD] + gp[SP_CQDG] * qbard
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _transitions(gs: np.ndarray, gp: np.ndarray, h: float) -> None:
     """Phase transitions of section 4 (energy logic off in the reference flight)."""
     phase = gs[SS_PHASE]
@@ -366,7 +366,7 @@ def _transitions(gs: np.ndarray, gp: np.ndarray, h: float) -> None:
         _enter_phase(gs, PHASE_HAC)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _nz_command(
     gs: np.ndarray, gp: np.ndarray, h: float, hdot: float, cos_phi: float, q_lift: float, dtg: float
 ) -> None:
@@ -395,7 +395,7 @@ def _nz_command(
     gs[SS_NZC] = _clamp(gs[SS_NZC] + step, gp[SP_DNZ_MIN], gp[SP_DNZ_MAX])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _reference_nz(gs: np.ndarray, gp: np.ndarray, x: np.ndarray, qbar: float, drag_acc: float, g: float) -> None:
     """Reference flight only: Nz increment that makes qbar follow QBREF(DR).
 
@@ -416,7 +416,7 @@ def _reference_nz(gs: np.ndarray, gp: np.ndarray, x: np.ndarray, qbar: float, dr
     gs[SS_NZC] = _clamp(nzc, -1.0, 1.0)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _speedbrake(gs: np.ndarray, gp: np.ndarray, mach: float, dtg: float, lo: float, hi: float) -> None:
     """Speedbrake of section 6: fixed supersonic, PI on the qbar error around the nominal
     deflection subsonic; fully open in S-turns, closed below the minimum-entry-point energy."""
@@ -437,7 +437,7 @@ def _speedbrake(gs: np.ndarray, gp: np.ndarray, mach: float, dtg: float, lo: flo
     gs[SS_DSBC] = _clamp(dsbc, lo, hi)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _roll(
     gs: np.ndarray,
     gp: np.ndarray,
@@ -484,7 +484,7 @@ def _roll(
     gs[SS_PHIC] = _clamp(phic, -lim, lim)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def guidance_cycle(
     x: np.ndarray,
     act: np.ndarray,
@@ -521,7 +521,7 @@ def guidance_cycle(
     _roll(gs, gp, x, rwy, mach, p[VP_BANK_MAX_RAD], g, qbar / q_lift)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def lift_for_nz(nzc: float, x: np.ndarray, bank: float, g_local: float, nz_total_max: float) -> float:
     """Lift acceleration (m/s^2) that flies the Nz increment ``nzc`` at ``bank`` (section 5).
 
@@ -533,7 +533,7 @@ def lift_for_nz(nzc: float, x: np.ndarray, bank: float, g_local: float, nz_total
     return _clamp(G0_MPS2 * nzc + one_g, 0.0, nz_total_max * G0_MPS2)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def nz_loop_lift_ratio(
     x: np.ndarray,
     act: np.ndarray,
@@ -588,7 +588,7 @@ def nz_loop_lift_ratio(
     gs[SS_PREV_OK] = 1.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def shuttle_commands(
     x: np.ndarray,
     act: np.ndarray,

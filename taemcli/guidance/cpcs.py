@@ -123,6 +123,7 @@ class CPCSGuidance:
         gp[L.CP_DSB_FINAL] = (
             self._terminal_speedbrake(ali, h_ali) if s.speedbrake_terminal_auto else s.speedbrake_terminal_deg * D2R
         )
+        L.set_derived_parameters(gp)
         self.gp = gp
         self.gs = np.zeros(L.N_CPCS_STATE)
         cfg = np.zeros(P.N_CORRECTOR_CFG)

@@ -22,7 +22,7 @@ class CPCSSettings(ConfigModel):
         0.2, gt=0.0, le=2.0, description="Sample period of the guidance laws, closed loop and predictor alike, s."
     )
     predictor_step_s: float = Field(
-        0.1, gt=0.0, le=5.0, description="Integration step of the predictor (divides law_period_s), s."
+        0.2, gt=0.0, le=5.0, description="Integration step of the predictor (divides law_period_s), s."
     )
     predictor_t_max_s: float = Field(1200.0, gt=0.0, description="Longest predicted flight, s.")
     approach: Literal["auto", "overhead", "direct"] = Field(

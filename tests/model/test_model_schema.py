@@ -65,7 +65,7 @@ def test_defaults_are_the_papers() -> None:
     cp = g.cpcs
     assert (cp.cycle_s, cp.predictor_step_s, cp.qbar_level_pa, cp.qbar_level_min_pa, cp.qbar_level_max_pa) == (
         4.0,  # the paper's guidance cycle
-        0.1,  # predictor step = the truth step, converged to 2 m against a 4x finer step
+        0.2,  # predictor step = the law period, converged to 0.01 m against a 4x finer step
         12000,
         8500,
         17000,  # 19000 Pa / 1.1: keeps a +10 % (3-sigma) density dispersion inside qbar_max
