@@ -91,7 +91,8 @@ CP_SIN_CHI_F = 46
 CP_COS_CHI_F = 47
 CP_SIN_GAMMA_MIN = 48
 CP_SIN_GAMMA_MAX = 49
-N_CPCS_PARAMS = 50
+CP_HAC_ACCEL_RATIO = 50  # cap of the HAC bank: tan(bank) <= this * tan(feed-forward); 0: no cap
+N_CPCS_PARAMS = 51
 
 # --- guidance state gs ------------------------------------------------------------------------
 CS_PHASE = 0
@@ -247,7 +248,13 @@ def lateral_command(
             rdot_ref = -2.0 * r2 * psih * vh / r_hac  # d/dt of Eq. 33 with psih' = -V_H/R
             ff = math.atan(max(vh * vh - rdot * rdot, 0.0) / (g * r_hac))
             phi = ff + gp[CP_HAC_KP] * (rad - r_hac) + gp[CP_HAC_KD] * (rdot - rdot_ref)  # Eq. 38
-            return d * _clamp(phi, 0.0, min(bank_max, gp[CP_HAC_BANK_MAX]))
+            phi_max = min(bank_max, gp[CP_HAC_BANK_MAX])
+            if gp[CP_HAC_ACCEL_RATIO] > 0.0:
+                # the PD may at most multiply the spiral's lateral acceleration by this ratio: near
+                # 70-80 deg an angle increment multiplies tan(bank) several times, and a vehicle
+                # slowing through Mach 1 then turns far inside the spiral and crosses the cone
+                phi_max = min(phi_max, math.atan(gp[CP_HAC_ACCEL_RATIO] * math.tan(ff)))
+            return d * _clamp(phi, 0.0, phi_max)
     # pre-final: PD on the cross-range to the line through the ALI (Eq. 39)
     _, cross = final_line_coordinates(xr, yr, gp)
     cross_rate = -xd * gp[CP_SIN_CHI_F] + yd * gp[CP_COS_CHI_F]

@@ -120,6 +120,7 @@ class CPCSGuidance:
         gp[L.CP_GAMMA_ALI] = float(ali[4])
         gp[L.CP_HAC_BANK_MAX] = s.hac_bank_max_deg * D2R
         gp[L.CP_LIFT_MARGIN] = s.bank_lift_margin
+        gp[L.CP_HAC_ACCEL_RATIO] = s.hac_lateral_accel_ratio_max
         gp[L.CP_DSB_FINAL] = (
             self._terminal_speedbrake(ali, h_ali) if s.speedbrake_terminal_auto else s.speedbrake_terminal_deg * D2R
         )

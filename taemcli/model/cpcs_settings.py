@@ -76,6 +76,12 @@ class CPCSSettings(ConfigModel):
     hac_radius_gain_deg_per_m: float = Field(0.05, ge=0.0, description="G_R^p of Eq. 38, deg/m.")
     hac_radius_rate_gain_deg_per_mps: float = Field(1.0, ge=0.0, description="G_R^d of Eq. 38, deg/(m/s).")
     hac_bank_max_deg: float = Field(80.0, gt=0.0, le=80.0, description="Bank limit of the HAC law (Eq. 38), deg.")
+    hac_lateral_accel_ratio_max: float = Field(
+        2.0,
+        ge=0.0,
+        description="Cap of the HAC bank: tan(bank) at most this times tan(feed-forward bank) of Eq. 38 "
+        "(the PD may at most multiply the spiral's lateral acceleration by it); 0 disables the cap.",
+    )
     bank_lift_margin: float = Field(
         0.8, gt=0.0, le=1.0, description="Fraction of the lift at alpha_max a banked turn may use (bank limit)."
     )

@@ -57,3 +57,31 @@ def test_bank_sign_of_the_left_overhead_turn(nominal) -> None:
     phase = result.log[:, C.LOG_PHASE].astype(int)
     bank = result.log[phase == L.PHASE_HAC, C.LOG_SIGMA]
     assert np.median(bank) < -math.radians(20.0)  # left turn: negative bank through the HAC
+
+
+def test_hac_bank_cap_limits_the_lateral_acceleration_ratio(nominal) -> None:
+    """With the PD of Eq. 38 saturated (vehicle far outside the spiral), the HAC bank stops at
+    tan(bank) = ratio * tan(feed-forward): the banks for ratios 1.2 and 1.8 have tangents in the
+    ratio 2:3 exactly (1e-9: both are the same atan of a product), and without the cap the bank
+    is the HAC limit.  The state is one of the nominal HAC, late in the turn (subsonic)."""
+    _, case, result, g = nominal
+    phase = result.log[:, C.LOG_PHASE].astype(int)
+    hac_rows = np.flatnonzero(phase == L.PHASE_HAC)
+    row = result.log[hac_rows[(3 * len(hac_rows)) // 4]]
+    x = np.ascontiguousarray(row[C.LOG_R : C.LOG_PSI + 1])
+    p = g.onboard[0]
+
+    def bank(ratio: float) -> float:
+        gs = g.gs.copy()
+        gs[L.CS_PHASE] = L.PHASE_HAC
+        gs[L.CS_PSIH] = math.pi
+        gp = g.gp.copy()
+        gp[L.CP_R2] = 0.0  # a circle of radius R_F, well inside the flown spiral: 2.3 km outside
+        gp[L.CP_HAC_KP] = 1.0  # rad/m: any distance outside the circle saturates the PD
+        gp[L.CP_HAC_ACCEL_RATIO] = ratio
+        return abs(L.lateral_command(x, gs, gp, case.rwy, 9.8, float(p[L.VP_BANK_MAX_RAD]), 0.26))
+
+    capped2, capped3, uncapped = bank(1.2), bank(1.8), bank(0.0)
+    assert capped2 < capped3 < uncapped
+    assert uncapped == pytest.approx(min(float(p[L.VP_BANK_MAX_RAD]), float(g.gp[L.CP_HAC_BANK_MAX])), abs=1e-12)
+    assert math.tan(capped2) / math.tan(capped3) == pytest.approx(2.0 / 3.0, rel=1e-9)
