@@ -11,9 +11,9 @@ cpcs:
   hac_final_radius_max_m: 8000.0
   hac_spiral_r2_m_per_rad2: 93.0    # Shuttle-sized HAC spiral
   speedbrake_nominal_deg: 20.0
-  sensitivity_qbar_m_per_pa: 0.6035        # warm-start slopes from `taem sensitivity` (Section 5.1)
-  sensitivity_speedbrake_m_per_deg: 86.96
-  sensitivity_hac_radius_m_per_m: 1.425
+  sensitivity_qbar_m_per_pa: 0.5232        # warm-start slopes from `taem sensitivity` (Section 5.1)
+  sensitivity_speedbrake_m_per_deg: 92.77
+  sensitivity_hac_radius_m_per_m: 1.568
   aero_correction: true             # in-flight aerodynamic correction, Eq. 42-45
 shuttle:
   cycle_s: 1.0

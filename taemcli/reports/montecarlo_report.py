@@ -157,6 +157,7 @@ def page_title(d: MonteCarloData) -> Figure:
         ("runs", "runs", 0),
         ("successes", "successes", 0),
         ("success rate, %", "success_rate", 1),
+        ("  Wilson 95 % interval, %", "success_rate_ci", 1),
         ("mean |dx|, m (all runs)", "mean_abs_dx_m", 1),
         ("mean |dy|, m (all runs)", "mean_abs_dy_m", 1),
         ("95 % |dx|, m", "p95_abs_dx_m", 1),
@@ -169,15 +170,20 @@ def page_title(d: MonteCarloData) -> Figure:
         ("std dE, m", "all_std_dE_m", 1),
         ("mean CPU per flight, s", "cpu_s_mean", 3),
     ]
-    cols = [S.guidance_label(g) for g in d.guidances] + [f"paper {S.guidance_label(g)}" for g in ("cpcs", "shuttle")]
+    # "paper Shuttle" rather than the full label: the four value columns share two thirds of the width
+    cols = [S.guidance_label(g) for g in d.guidances] + [
+        f"paper {S.guidance_label(g).split()[0]}" for g in ("cpcs", "shuttle")
+    ]
     cells = []
     for label, key, digits in metrics:
         row = [label]
         for g in d.guidances:
             s = d.srow(g)
             v = s[key] if s is not None and key in s else math.nan
-            if key == "success_rate" and s is not None:
-                row.append(f"{100 * v:.1f} [{100 * s['success_rate_lo']:.1f}, {100 * s['success_rate_hi']:.1f}]")
+            if key == "success_rate_ci" and s is not None:
+                row.append(f"{100 * s['success_rate_lo']:.1f}-{100 * s['success_rate_hi']:.1f}")
+            elif key == "success_rate" and s is not None:
+                row.append(f"{100 * v:.1f}")
             else:
                 row.append(_fmt(v, digits))
         for g in ("cpcs", "shuttle"):
