@@ -46,7 +46,12 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description="taemcli speed benchmarks")
     ap.add_argument("--quick", action="store_true", help="Small counts (smoke run).")
     ap.add_argument("--only", action="append", choices=list(FIGURES), help="Only these taem bench figures.")
-    ap.add_argument("--efficiency-runs", type=int, default=100, help="Cases of the 1-vs-2-worker runs (0: skip).")
+    ap.add_argument(
+        "--efficiency-runs",
+        type=int,
+        default=200,
+        help="Cases of the 1-vs-2-worker runs (0: skip); 200 = the mc_cases_per_s campaign.",
+    )
     ap.add_argument("--campaign-1000", action="store_true", help="Also time a 1000-case taem montecarlo run.")
     ap.add_argument("--campaign-runs", type=int, default=1000, help="Cases of that CLI run.")
     ap.add_argument("--profile", action="store_true", help="Also run benchmarks/profile_core.py.")

@@ -1,6 +1,6 @@
 """Compiled-core warm-up: fly a tiny case once so that numba compiles (or loads) its code.
 
-Every compiled function of :mod:`taemcli.core` is declared ``@njit(cache=True)``: the first call in
+Every compiled function of :mod:`taemcli.core` is declared ``@njit(cache=True, ...)``: the first call in
 a process compiles it (tens of seconds for the whole core on a cold cache) and writes the machine
 code next to the module in ``__pycache__`` (``*.nbi`` index, ``*.nbc`` code); later processes load
 it from there in about a second.  A campaign command calls :func:`warm_up_compiled_core` once in

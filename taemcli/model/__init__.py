@@ -23,6 +23,7 @@ from taemcli.model.campaign import (
     load_vehicle,
 )
 from taemcli.model.convert import atmosphere_table, runway_array, state_vector, vehicle_arrays
+from taemcli.model.dispersions import DispersionConfig, VariableDispersion
 from taemcli.model.errors import ConfigError, ConfigIssue
 from taemcli.model.guidance import CPCSSettings, GuidanceSettings, ShuttleSettings
 from taemcli.model.runway import RunwayConfig
@@ -41,12 +42,14 @@ __all__ = [
     "ConfigError",
     "ConfigIssue",
     "Constraints",
+    "DispersionConfig",
     "GuidanceSettings",
     "RunwayConfig",
     "ShuttleSettings",
     "SimulationSettings",
     "StateConfig",
     "SuccessCriteria",
+    "VariableDispersion",
     "VehicleConfig",
     "VehicleLimits",
     "atmosphere_table",
