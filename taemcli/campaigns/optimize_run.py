@@ -39,7 +39,7 @@ from taemcli.campaigns.flight_case import build_case, fly_case, trajectory_frame
 from taemcli.core import closed_loop as C
 from taemcli.core.eom import aero_accelerations, load_factor_g, rk4_step
 from taemcli.core.frames import geodetic_to_runway, runway_velocity, wrap_angle
-from taemcli.core.vehicle import VP_RADIUS_M
+from taemcli.core.vehicle import VP_CD_SCALE, VP_CL_SCALE, VP_RADIUS_M, VP_RHO_SCALE
 from taemcli.model.campaign import Campaign
 from taemcli.model.convert import runway_array, vehicle_arrays
 from taemcli.model.optimize_settings import OptimizeSettings
@@ -346,12 +346,24 @@ def run_optimize(
     cpcs = trajectory_frame(res, 1.0, re)
     cpcs_info = dict(res.info)
     vehicle = vehicle_arrays(campaign)
+    dispersed = (settings.cl_factor, settings.cd_factor, settings.density_factor) != (1.0, 1.0, 1.0)
+    if dispersed:
+        # the problem (and its re-integration check) for the dispersed vehicle; the CPCS nominal
+        # flight stays the initial guess and the comparison's reference
+        vehicle[0][VP_CL_SCALE] = settings.cl_factor
+        vehicle[0][VP_CD_SCALE] = settings.cd_factor
+        vehicle[0][VP_RHO_SCALE] = settings.density_factor
     rwy = runway_array(campaign)
     act0 = res.log[0, [C.LOG_ALPHA, C.LOG_SIGMA, C.LOG_DSB]]  # the flown controls at TAEM start
     data = O.problem_data(campaign, settings, vehicle, trajectory_frame(res, 0.1, re), act0)
     notes: list[str] = []
     if not res.reached_ali:
         notes.append(f"CPCS nominal flight did not reach the ALI ({res.status_text}); its path is still the guess")
+    if dispersed:
+        notes.append(
+            f"dispersed vehicle: C_L x{settings.cl_factor:g}, C_D x{settings.cd_factor:g}, density "
+            f"x{settings.density_factor:g}; the CPCS and Shuttle tracks compared are the nominal flights"
+        )
     guess = O.guess_from_flight(res.log, res.x_final, settings.nodes - 1, data)
     sol = O.solve_ocp(data, guess, verbose=verbose)
     models = O.Models(data)

@@ -38,6 +38,7 @@ from taemcli.model.base import ConfigModel, validate_document, validation_issues
 from taemcli.model.dispersions import DispersionConfig
 from taemcli.model.errors import ConfigError, ConfigIssue
 from taemcli.model.guidance import GuidanceSettings
+from taemcli.model.optimize_settings import OptimizeSettings
 from taemcli.model.runway import RunwayConfig
 from taemcli.model.settings import Constraints, SimulationSettings, SuccessCriteria
 from taemcli.model.state import StateConfig
@@ -131,8 +132,9 @@ KINDS: dict[str, type[ConfigModel]] = {
     "simulation": SimulationSettings,
     "guidance": GuidanceSettings,
     "dispersions": DispersionConfig,
+    "optimize": OptimizeSettings,
 }
-"""File kinds :func:`load_any` knows, and their models."""
+"""File kinds :func:`load_any` knows, and their models (``optimize``: ``taem optimize --settings``)."""
 
 _SECTION_KIND = {section: ("state" if section == "initial_state" else section) for section in SECTIONS}
 _KIND_ALIASES = {"initial_state": "state"}

@@ -13,6 +13,9 @@ optional)::
     speedbrake_fixed_deg: null  # null: the CPCS nominal deflection of the campaign
     ipopt_max_iter: 1000
     ipopt_tolerance: 1.0e-8
+    cl_factor: 1.0            # solve for a dispersed vehicle: is that case feasible at all?
+    cd_factor: 1.0
+    density_factor: 1.0
 
 The weights give the Eq. 27 integrand in (deg/s)^2 for the rates and kPa^2 for the dynamic
 pressure error, so the objective is reported in those units times seconds.
@@ -74,6 +77,11 @@ class OptimizeSettings(ConfigModel):
     path_violation_tolerance_pct: float = Field(1.0, ge=0.0, description="Acceptance: path-constraint violation, %.")
     mesh_change_tolerance_pct: float = Field(2.0, ge=0.0, description="Acceptance: mesh-refinement change, %.")
     solve_time_limit_s: float = Field(120.0, gt=0.0, description="Acceptance: wall time of the first solve, s.")
+    # feasibility of a dispersed case: the problem solved for a vehicle with these factors on the
+    # table C_L, C_D and the US76 density (the Monte Carlo's truth dispersions); 1 = nominal
+    cl_factor: float = Field(1.0, gt=0.0, le=3.0, description="Factor on the table lift coefficient.")
+    cd_factor: float = Field(1.0, gt=0.0, le=3.0, description="Factor on the table drag coefficient.")
+    density_factor: float = Field(1.0, gt=0.0, le=3.0, description="Factor on the US76 density.")
     # ground-track comparison
     acquisition_bank_deg: float = Field(
         40.0, gt=0.0, lt=90.0, description="Bank of the generators' acquisition turns (Eq. 28), deg."

@@ -267,3 +267,33 @@ def test_cli_optimize_writes_the_outputs(tmp_path: Path) -> None:
     header = (out / "optimal.csv").read_text().splitlines()[0].split(",")
     assert header[:11] == ["t_s", "lon_deg", "lat_deg", "h_m", "V_mps", "gamma_deg", "psi_deg", "alpha_deg",
                            "sigma_deg", "qbar_pa", "n_g"]  # fmt: skip
+
+
+@pytest.mark.slow
+def test_dispersed_vehicle_feasibility_solve_uses_the_factors(campaign) -> None:
+    """The aerodynamic corner case (C_L x0.85, C_D x1.15, density x1.10) as ``taem optimize`` with
+    factors: the solve succeeds and its RK4 re-integration, which flies the *dispersed* vehicle,
+    reaches the ALI within the acceptance tolerances (with the nominal vehicle the same controls
+    would land kilometres long) and its flight is shorter than the nominal vehicle's (measured at
+    100 nodes: 251 s against 344 s; 20 s is a floor far from both)."""
+    from taemcli.campaigns.optimize_run import run_optimize
+
+    s = OptimizeSettings(
+        nodes=SMALL_NODES,
+        mesh_refinement=False,
+        cl_factor=0.85,
+        cd_factor=1.15,
+        density_factor=1.10,
+        speedbrake="optimized",
+        weight_qbar_per_kpa2=0.0,
+        ipopt_tolerance=1e-6,
+    )
+    result = run_optimize(campaign, s)
+    assert result.solution.success, result.solution.status
+    errors = result.reintegration.errors
+    assert errors["position_error_m"] <= SMALL_POSITION_TOL_M, errors
+    assert abs(errors["dV_mps"]) <= 2.0 and abs(errors["dgamma_deg"]) <= 0.5, errors
+    assert any("C_L x0.85" in note for note in result.notes)
+    nominal = run_optimize(campaign, s.model_copy(update={"cl_factor": 1.0, "cd_factor": 1.0, "density_factor": 1.0}))
+    assert nominal.solution.success, nominal.solution.status
+    assert nominal.solution.guess.tf_s - result.solution.guess.tf_s > 20.0
