@@ -85,3 +85,30 @@ def test_hac_bank_cap_limits_the_lateral_acceleration_ratio(nominal) -> None:
     assert capped2 < capped3 < uncapped
     assert uncapped == pytest.approx(min(float(p[L.VP_BANK_MAX_RAD]), float(g.gp[L.CP_HAC_BANK_MAX])), abs=1e-12)
     assert math.tan(capped2) / math.tan(capped3) == pytest.approx(2.0 / 3.0, rel=1e-9)
+
+
+@pytest.mark.parametrize("phase", [L.PHASE_ACQUISITION, L.PHASE_HAC])
+def test_alpha_root_find_secant_and_bracketed_paths_agree(nominal, phase) -> None:
+    """The alpha command of Eq. 19-24 from the warm-started secant path (a stored slope) equals
+    the one of the bracketed Illinois path (no slope), both started 0.2 deg off the previous
+    command: the same root to 1e-7 rad (both stop at a lift residual of 1e-6 m/s^2, ~4e-9 rad)."""
+    _, case, result, g = nominal
+    rows = np.flatnonzero(result.log[:, C.LOG_PHASE].astype(int) == phase)
+    row = result.log[rows[len(rows) // 2]]
+    x = np.ascontiguousarray(row[C.LOG_R : C.LOG_PSI + 1])
+    act = np.ascontiguousarray(row[[C.LOG_ALPHA, C.LOG_SIGMA, C.LOG_DSB]])
+
+    def alpha_command(slope: float) -> tuple[float, float]:
+        gs = g.gs.copy()
+        gs[L.CS_PHASE] = phase
+        gs[L.CS_ALPHA_CMD] = row[C.LOG_ALPHA_CMD] + math.radians(0.2)
+        gs[L.CS_LIFT_SLOPE] = slope
+        cmd = np.zeros(3)
+        L.cpcs_commands(x, act, gs, g.gp, g.onboard, case.rwy, 0.2, cmd)
+        return float(cmd[0]), float(gs[L.CS_LIFT_SLOPE])
+
+    bracketed, slope = alpha_command(0.0)
+    assert slope > 0.0  # the bracketed path leaves a slope for the next call's secant
+    secant, _ = alpha_command(slope)
+    assert secant == pytest.approx(bracketed, abs=1e-7)
+    assert math.radians(-5.0) < bracketed < math.radians(45.0)
