@@ -331,7 +331,7 @@ def bench_correction(campaign: Any, plan: BenchPlan) -> dict[str, Any]:
             "corrector_cpu_ms": 1e3 * float(first_guess.get("cpu_s", math.nan)),
             "miss_m": first_guess.get("miss_m"),
             "note": "CPCSGuidance.on_cycle at t=0 from the shipped first guesses: terminal speedbrake "
-            "bisection (Python), cpcs_correct, and the extra logged prediction of the first cycle",
+            "bisection, cpcs_correct, and the extra logged prediction of the first cycle",
         },
         "timing": timing,
     }

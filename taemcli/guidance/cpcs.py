@@ -16,22 +16,16 @@ import numpy as np
 
 from taemcli.core import cpcs_laws as L
 from taemcli.core import cpcs_predictor as P
-from taemcli.core.aero import alpha_for_lift_coefficient, lift_drag_coefficients
 from taemcli.core.atmosphere import atmosphere
 from taemcli.core.closed_loop import KIND_CPCS
 from taemcli.core.constants import SCALE_HEIGHT_M
 from taemcli.core.eom import aero_accelerations
 from taemcli.core.frames import RWY_AZ, geodetic_to_runway, runway_velocity, wrap_angle
 from taemcli.core.ground_track import hac_center_on_course
+from taemcli.core.terminal_speedbrake import terminal_speedbrake
 from taemcli.core.vehicle import (
-    VP_ALPHA_MAX_RAD,
-    VP_ALPHA_MIN_RAD,
-    VP_CD_SCALE,
-    VP_CL_SCALE,
-    VP_MASS_KG,
     VP_MU_M3_S2,
     VP_RADIUS_M,
-    VP_SREF_M2,
     VehicleArrays,
 )
 from taemcli.sim.flight import CycleRecord
@@ -158,43 +152,20 @@ class CPCSGuidance:
         a vehicle found to have less L/D than nominal does not spend range on brake it does
         not need.
 
-        With qbar' = 0 Eq. 19 gives ``sin(gamma) = -(D/m) / (g + V^2/(2 h_s))``; the lift of a
-        wings-level glide is ``m g cos(gamma)``.  Solved by bisection on the onboard (nominal)
-        model; clamped to the corrector's speedbrake bounds when out of reach.
+        Compiled: :func:`taemcli.core.terminal_speedbrake.terminal_speedbrake` (bisection on the onboard
+        model, clamped to the corrector's speedbrake bounds when out of reach).
         """
-        p, mach_grid, alpha_grid, table, atm = self.onboard
-        rho, a = atmosphere(h_ali, atm)
-        v = float(ali[3])
-        q = 0.5 * rho * v * v
-        g = float(p[VP_MU_M3_S2]) / float(ali[0]) ** 2
-        gam = float(ali[4])
-        cl = float(p[VP_MASS_KG]) * g * math.cos(gam) / (q * float(p[VP_SREF_M2]))
-        drag_needed = -math.sin(gam) * (g + v * v / (2.0 * SCALE_HEIGHT_M))
-        # the onboard model's in-flight corrections (Eq. 44-45) are part of the model used here
-        cl_scale = float(p[VP_CL_SCALE])
-        cd_scale = float(p[VP_CD_SCALE])
-
-        def drag_minus_needed(dsb: float) -> float:
-            alpha, _ = alpha_for_lift_coefficient(
-                cl, v / a, dsb, cl_scale, mach_grid, alpha_grid, table, p[VP_ALPHA_MIN_RAD], p[VP_ALPHA_MAX_RAD], 0.2
+        return float(
+            terminal_speedbrake(
+                float(h_ali),
+                float(ali[0]),
+                float(ali[3]),
+                float(ali[4]),
+                self.onboard,
+                float(self.settings.speedbrake_nominal_min_deg) * D2R,
+                float(self.settings.speedbrake_nominal_max_deg) * D2R,
             )
-            _, cd = lift_drag_coefficients(v / a, alpha, dsb, mach_grid, alpha_grid, table)
-            cd *= cd_scale
-            return q * float(p[VP_SREF_M2]) * cd / float(p[VP_MASS_KG]) - drag_needed
-
-        lo = float(self.settings.speedbrake_nominal_min_deg) * D2R
-        hi = float(self.settings.speedbrake_nominal_max_deg) * D2R
-        if drag_minus_needed(lo) >= 0.0:
-            return lo
-        if drag_minus_needed(hi) <= 0.0:
-            return hi
-        for _ in range(30):  # 2^-30 of the 1.2 rad bracket: 1e-9 rad
-            mid = 0.5 * (lo + hi)
-            if drag_minus_needed(mid) > 0.0:
-                hi = mid
-            else:
-                lo = mid
-        return 0.5 * (lo + hi)
+        )
 
     # -- set-up -----------------------------------------------------------------------------
     def _reset_state(self) -> None:
