@@ -133,8 +133,9 @@ def set_derived_parameters(gp: np.ndarray) -> None:
 
 
 @njit(cache=True, error_model="numpy")
-def _hac_center(gp: np.ndarray) -> tuple[float, float]:
-    """``ground_track.hac_center_on_course`` of the planned HAC, with the stored final-course trig."""
+def planned_hac_center(gp: np.ndarray) -> tuple[float, float]:
+    """Centre of the planned HAC (``ground_track.hac_center_on_course`` of the ``gp`` exit, radius,
+    turn direction and final course), with the final-course trig of ``set_derived_parameters``."""
     d_rf = gp[CP_TURN_DIR] * gp[CP_RF]
     return gp[CP_X_HAC] - d_rf * gp[CP_SIN_CHI_F], gp[CP_Y_HAC] + d_rf * gp[CP_COS_CHI_F]
 
@@ -181,7 +182,7 @@ def track_length_to_ali(x: np.ndarray, gs: np.ndarray, gp: np.ndarray, rwy: np.n
         return spiral_arc_length(gp[CP_RF], gp[CP_R2], max(gs[CS_PSIH], 0.0)) + s4
     xd, yd = runway_velocity(x, rwy)
     chi = math.atan2(yd, xd)
-    xc, yc = _hac_center(gp)
+    xc, yc = planned_hac_center(gp)
     chi_tan, l_tan, psih_t, _, ok = hac_tangency(
         xr, yr, xc, yc, gp[CP_RF], gp[CP_R2], gp[CP_TURN_DIR], gp[CP_CHI_F], gs[CS_PSIH]
     )
@@ -215,7 +216,7 @@ def lateral_command(
     d = gp[CP_TURN_DIR]
     rf = gp[CP_RF]
     r2 = gp[CP_R2]
-    xc, yc = _hac_center(gp)
+    xc, yc = planned_hac_center(gp)
     if gs[CS_PHASE] == PHASE_ACQUISITION:
         chi_tan, l_tan, psih_t, _, ok = hac_tangency(xr, yr, xc, yc, rf, r2, d, gp[CP_CHI_F], gs[CS_PSIH])
         r_t = spiral_radius(rf, r2, psih_t)

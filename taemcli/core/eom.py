@@ -143,6 +143,47 @@ def state_derivative(
     )
 
 
+# inlined at the numba level into both RK4 steps: as a called function the predictor ran 7 %
+# slower (1.97 against 1.85 ms per prediction, measured with `taem bench --only predict_ms`)
+@njit(cache=True, error_model="numpy", inline="always")
+def _rk4_through_control_points(
+    x: np.ndarray,
+    c0: tuple[float, float, float],
+    c_mid: tuple[float, float, float],
+    c1: tuple[float, float, float],
+    dt: float,
+    vehicle: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    work: np.ndarray,
+    x_next: np.ndarray,
+) -> None:
+    """Classical RK4 with the controls ``(alpha, bank, speedbrake)`` at the start, middle and end
+    of the step; the middle stages share one evaluation of the control trigonometry."""
+    k1 = work[0]
+    k2 = work[1]
+    k3 = work[2]
+    k4 = work[3]
+    tmp = work[4]
+    a, s, d = c0
+    _derivative_with_control_trig(x, a, math.sin(a), math.cos(a), math.sin(s), math.cos(s), d, vehicle, k1)
+    for i in range(6):
+        tmp[i] = x[i] + 0.5 * dt * k1[i]
+    a, s, d = c_mid
+    sa = math.sin(a)
+    ca = math.cos(a)
+    ss = math.sin(s)
+    cs = math.cos(s)
+    _derivative_with_control_trig(tmp, a, sa, ca, ss, cs, d, vehicle, k2)
+    for i in range(6):
+        tmp[i] = x[i] + 0.5 * dt * k2[i]
+    _derivative_with_control_trig(tmp, a, sa, ca, ss, cs, d, vehicle, k3)
+    for i in range(6):
+        tmp[i] = x[i] + dt * k3[i]
+    a, s, d = c1
+    _derivative_with_control_trig(tmp, a, math.sin(a), math.cos(a), math.sin(s), math.cos(s), d, vehicle, k4)
+    for i in range(6):
+        x_next[i] = x[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+
+
 @njit(cache=True, error_model="numpy")
 def rk4_step(
     x: np.ndarray,
@@ -156,30 +197,11 @@ def rk4_step(
 ) -> None:
     """One classical fourth-order Runge-Kutta step with the controls held over the step.
 
-    ``work`` is a caller-owned ``(5, 6)`` scratch array, so that a step allocates nothing.
-    ``x_next`` may not alias ``x``.
+    ``work`` is a caller-owned ``(5, 6)`` scratch array, so that a step allocates nothing; it
+    holds the four stage derivatives afterwards.  ``x_next`` may not alias ``x``.
     """
-    k1 = work[0]
-    k2 = work[1]
-    k3 = work[2]
-    k4 = work[3]
-    tmp = work[4]
-    sa = math.sin(alpha)
-    ca = math.cos(alpha)
-    ss = math.sin(sigma)
-    cs = math.cos(sigma)
-    _derivative_with_control_trig(x, alpha, sa, ca, ss, cs, dsb, vehicle, k1)
-    for i in range(6):
-        tmp[i] = x[i] + 0.5 * dt * k1[i]
-    _derivative_with_control_trig(tmp, alpha, sa, ca, ss, cs, dsb, vehicle, k2)
-    for i in range(6):
-        tmp[i] = x[i] + 0.5 * dt * k2[i]
-    _derivative_with_control_trig(tmp, alpha, sa, ca, ss, cs, dsb, vehicle, k3)
-    for i in range(6):
-        tmp[i] = x[i] + dt * k3[i]
-    _derivative_with_control_trig(tmp, alpha, sa, ca, ss, cs, dsb, vehicle, k4)
-    for i in range(6):
-        x_next[i] = x[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+    c = (alpha, sigma, dsb)
+    _rk4_through_control_points(x, c, c, c, dt, vehicle, work, x_next)
 
 
 @njit(cache=True, error_model="numpy")
@@ -198,34 +220,16 @@ def rk4_step_ramped(
     actuator's exact path; holding the controls instead makes the trajectory converge only at
     first order in the step (the staircase of a 15 deg/s roll), which dominates predictor error.
     """
-    k1 = work[0]
-    k2 = work[1]
-    k3 = work[2]
-    k4 = work[3]
-    tmp = work[4]
-    a_mid = 0.5 * (act0[0] + act1[0])
-    s_mid = 0.5 * (act0[1] + act1[1])
-    d_mid = 0.5 * (act0[2] + act1[2])
-    _derivative_with_control_trig(
-        x, act0[0], math.sin(act0[0]), math.cos(act0[0]), math.sin(act0[1]), math.cos(act0[1]), act0[2], vehicle, k1
+    _rk4_through_control_points(
+        x,
+        (act0[0], act0[1], act0[2]),
+        (0.5 * (act0[0] + act1[0]), 0.5 * (act0[1] + act1[1]), 0.5 * (act0[2] + act1[2])),
+        (act1[0], act1[1], act1[2]),
+        dt,
+        vehicle,
+        work,
+        x_next,
     )
-    for i in range(6):
-        tmp[i] = x[i] + 0.5 * dt * k1[i]
-    sa = math.sin(a_mid)
-    ca = math.cos(a_mid)
-    ss = math.sin(s_mid)
-    cs = math.cos(s_mid)
-    _derivative_with_control_trig(tmp, a_mid, sa, ca, ss, cs, d_mid, vehicle, k2)
-    for i in range(6):
-        tmp[i] = x[i] + 0.5 * dt * k2[i]
-    _derivative_with_control_trig(tmp, a_mid, sa, ca, ss, cs, d_mid, vehicle, k3)
-    for i in range(6):
-        tmp[i] = x[i] + dt * k3[i]
-    _derivative_with_control_trig(
-        tmp, act1[0], math.sin(act1[0]), math.cos(act1[0]), math.sin(act1[1]), math.cos(act1[1]), act1[2], vehicle, k4
-    )
-    for i in range(6):
-        x_next[i] = x[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
 @njit(cache=True, error_model="numpy")

@@ -21,7 +21,6 @@ from taemcli.core.closed_loop import KIND_CPCS
 from taemcli.core.constants import SCALE_HEIGHT_M
 from taemcli.core.eom import aero_accelerations
 from taemcli.core.frames import RWY_AZ, geodetic_to_runway, runway_velocity, wrap_angle
-from taemcli.core.ground_track import hac_center_on_course
 from taemcli.core.terminal_speedbrake import terminal_speedbrake
 from taemcli.core.vehicle import (
     VP_MU_M3_S2,
@@ -270,7 +269,7 @@ class CPCSGuidance:
     def plan(self) -> dict[str, float]:
         """The flown plan's geometry and targets, for reports (runway frame, m and rad)."""
         gp = self.gp
-        xc, yc = hac_center_on_course(gp[L.CP_X_HAC], gp[L.CP_Y_HAC], gp[L.CP_RF], gp[L.CP_TURN_DIR], gp[L.CP_CHI_F])
+        xc, yc = L.planned_hac_center(gp)
         return {
             "hac_center_x_m": float(xc),
             "hac_center_y_m": float(yc),

@@ -109,6 +109,8 @@ def test_alpha_root_find_secant_and_bracketed_paths_agree(nominal, phase) -> Non
 
     bracketed, slope = alpha_command(0.0)
     assert slope > 0.0  # the bracketed path leaves a slope for the next call's secant
-    secant, _ = alpha_command(slope)
+    secant, secant_slope = alpha_command(slope)
+    # the secant path ran (had it fallen back to the bracket, it would leave the bracket's slope)
+    assert secant_slope != slope
     assert secant == pytest.approx(bracketed, abs=1e-7)
     assert math.radians(-5.0) < bracketed < math.radians(45.0)
