@@ -11,9 +11,13 @@ cpcs:
   hac_final_radius_max_m: 8000.0
   hac_spiral_r2_m_per_rad2: 93.0    # Shuttle-sized HAC spiral
   speedbrake_nominal_deg: 20.0
-  sensitivity_qbar_m_per_pa: 0.5232        # warm-start slopes from `taem sensitivity` (Section 5.1)
-  sensitivity_speedbrake_m_per_deg: 92.77
-  sensitivity_hac_radius_m_per_m: 1.568
+  sensitivity_qbar_m_per_pa: 0.5416        # warm-start slopes from `taem sensitivity` (Section 5.1)
+  sensitivity_speedbrake_m_per_deg: 93.48
+  sensitivity_hac_radius_m_per_m: 1.585
   aero_correction: true             # in-flight aerodynamic correction, Eq. 42-45
+  # Two additions to the paper (README, "The CPCS implementation"); false and 0.0 give the paper's scheme
+  low_energy_stages: true           # short with every paper variable on its bound: terminal brake down, then HAC toward the ALI
+  prefinal_length_min_m: 1000.0     # the shortest pre-final (minimum entry point) of that stage
+  prefinal_gamma_blend: 0.5         # pre-final: gamma_ref half Eq. 21, half the ALI flight-path angle
 shuttle:
   cycle_s: 1.0

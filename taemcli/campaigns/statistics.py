@@ -10,7 +10,8 @@ populations named by the column prefix:
 - ``success_``: the successful runs only.
 
 ``mean_abs_dx_m``, ``mean_abs_dy_m``, ``p95_abs_dx_m`` and ``p95_abs_dy_m`` without a prefix repeat
-the ``all_`` values (the paper's Table 3 figures).
+the ``all_`` values (the paper's Table 3 figures).  ``low_energy_cases`` counts the runs in which
+the CPCS low-energy stages acted (NaN for a guidance without a corrector).
 """
 
 from __future__ import annotations
@@ -124,6 +125,12 @@ def summarize(runs: pd.DataFrame, guidances: list[str] | None = None) -> pd.Data
         for metric in ("dx_m", "dy_m"):
             row[f"mean_abs_{metric}"] = row[f"all_mean_abs_{metric}"]
             row[f"p95_abs_{metric}"] = row[f"all_p95_abs_{metric}"]
+        # cases in which the CPCS low-energy stages acted (NaN for a guidance without a corrector)
+        has_corrector = "cycles" in sub and float(np.nansum(sub["cycles"].to_numpy(dtype=float))) > 0.0
+        if has_corrector and "low_energy_cycles" in sub:
+            row["low_energy_cases"] = int((sub["low_energy_cycles"].to_numpy(dtype=float) > 0).sum())
+        else:
+            row["low_energy_cases"] = math.nan
         cpu = sub["cpu_s"].to_numpy(dtype=float) if "cpu_s" in sub else np.array([])
         row["cpu_s_mean"] = float(np.nanmean(cpu)) if cpu.size and np.isfinite(cpu).any() else math.nan
         row["cpu_s_total"] = float(np.nansum(cpu)) if cpu.size else math.nan

@@ -30,14 +30,18 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from taemcli.core.cpcs_predictor import STAGE_PREFINAL, STAGE_TERMINAL_SPEEDBRAKE
+
 FAULTS_ENV = "TAEM_MC_FAULTS"
 """Environment variable read by ``taem montecarlo`` for :class:`FaultInjection` (tests only)."""
 
 ERROR_COLUMNS: tuple[str, ...] = ("dx_m", "dy_m", "dh_m", "dV_mps", "dgamma_deg", "dpsi_deg", "dE_m")
 """Terminal errors at the ALI, as in the nominal summary."""
 PATH_COLUMNS: tuple[str, ...] = ("qbar_min_pa", "qbar_max_pa", "n_max_g", "t_final_s", "s_flown_m")
-CORRECTOR_COLUMNS: tuple[str, ...] = ("cycles", "predictions_max", "correction_cpu_max_s")
-"""Guidance cycles flown, most predictions in one cycle and the longest correction (CPCS)."""
+CORRECTOR_COLUMNS: tuple[str, ...] = ("cycles", "predictions_max", "correction_cpu_max_s", "low_energy_cycles")
+"""Guidance cycles flown, most predictions in one cycle, the longest correction and the cycles
+whose last stage was a low-energy stage (CPCS; stage codes 4-5 of ``cpcs_predictor``)."""
+LOW_ENERGY_STAGES = (STAGE_TERMINAL_SPEEDBRAKE, STAGE_PREFINAL)
 TIMING_COLUMNS: tuple[str, ...] = ("cpu_s", "wall_s")
 """Compute time of the flight (CPU of the flying thread) and its wall time; differ between runs."""
 
@@ -313,6 +317,7 @@ def fly_one(study: Study, case_id: int, guidance: str) -> FlightOutcome:
         row["cycles"] = float(len(result.cycles))
         row["predictions_max"] = float(max((c.iterations for c in result.cycles), default=0))
         row["correction_cpu_max_s"] = float(max((c.cpu_s for c in result.cycles), default=0.0))
+        row["low_energy_cycles"] = float(sum(c.stage in LOW_ENERGY_STAGES for c in result.cycles))
         if study.trajectory_sample_s > 0:
             trajectory = trajectory_frame(result, study.trajectory_sample_s, float(case.truth[0][VP_RADIUS_M]))
             trajectory.insert(0, "guidance", guidance)

@@ -92,7 +92,10 @@ CP_COS_CHI_F = 47
 CP_SIN_GAMMA_MIN = 48
 CP_SIN_GAMMA_MAX = 49
 CP_HAC_ACCEL_RATIO = 50  # cap of the HAC bank: tan(bank) <= this * tan(feed-forward); 0: no cap
-N_CPCS_PARAMS = 51
+# low-energy stages of the corrector (cpcs_predictor._low_energy_stages): their variables
+CP_DSB_FINAL_MAX = 51  # the terminal deflection before any low-energy reduction (its upper bound), rad
+CP_PREFINAL_M = 52  # HAC exit to ALI along the final line (Eq. 35), m; CP_X_HAC/CP_Y_HAC follow it
+N_CPCS_PARAMS = 53
 
 # --- guidance state gs ------------------------------------------------------------------------
 CS_PHASE = 0
@@ -112,7 +115,9 @@ CS_SLOPE_RF = 13
 CS_SLOPE_SB = 14
 CS_LTAN_PREV = 15  # straight distance to the tangency at the previous call, m
 CS_LIFT_SLOPE = 16  # d(lift residual)/d(alpha) at the last alpha command, m/s^2/rad (warm start)
-N_CPCS_STATE = 17
+CS_SLOPE_SB_FINAL = 17  # secant slopes of the low-energy stages: terminal deflection, pre-final length
+CS_SLOPE_PF = 18
+N_CPCS_STATE = 19
 
 LIFT_RESIDUAL_TOL_MPS2 = 1e-6
 """Convergence of the alpha command's root find: 1e-6 m/s^2 of lift is ~4e-9 rad of alpha here."""
@@ -130,6 +135,14 @@ def set_derived_parameters(gp: np.ndarray) -> None:
     gp[CP_COS_CHI_F] = math.cos(gp[CP_CHI_F])
     gp[CP_SIN_GAMMA_MIN] = math.sin(gp[CP_GAMMA_MIN])
     gp[CP_SIN_GAMMA_MAX] = math.sin(gp[CP_GAMMA_MAX])
+
+
+@njit(cache=True, error_model="numpy")
+def set_hac_exit(gp: np.ndarray) -> None:
+    """Place the HAC exit on the final line ``CP_PREFINAL_M`` before the ALI (Eq. 35); call after
+    ``set_derived_parameters`` and whenever the pre-final length changes."""
+    gp[CP_X_HAC] = gp[CP_X_ALI] - gp[CP_PREFINAL_M] * gp[CP_COS_CHI_F]
+    gp[CP_Y_HAC] = gp[CP_Y_ALI] - gp[CP_PREFINAL_M] * gp[CP_SIN_CHI_F]
 
 
 @njit(cache=True, error_model="numpy")
@@ -152,8 +165,16 @@ def final_line_coordinates(xr: float, yr: float, gp: np.ndarray) -> tuple[float,
 
 
 @njit(cache=True, error_model="numpy")
-def init_cpcs_state(gs: np.ndarray, psih_guess: float, slope_q: float, slope_rf: float, slope_sb: float) -> None:
-    """Reset the guidance state at TAEM start."""
+def init_cpcs_state(
+    gs: np.ndarray,
+    psih_guess: float,
+    slope_q: float,
+    slope_rf: float,
+    slope_sb: float,
+    slope_sb_final: float,
+    slope_pf: float,
+) -> None:
+    """Reset the guidance state at TAEM start (the slopes warm-start the secants, m per unit)."""
     gs[:] = 0.0
     gs[CS_PHASE] = PHASE_ACQUISITION
     gs[CS_PSIH] = psih_guess
@@ -162,6 +183,8 @@ def init_cpcs_state(gs: np.ndarray, psih_guess: float, slope_q: float, slope_rf:
     gs[CS_SLOPE_Q] = slope_q
     gs[CS_SLOPE_RF] = slope_rf
     gs[CS_SLOPE_SB] = slope_sb
+    gs[CS_SLOPE_SB_FINAL] = slope_sb_final
+    gs[CS_SLOPE_PF] = slope_pf
 
 
 @njit(cache=True, error_model="numpy")

@@ -11,7 +11,10 @@ The cascade corrector solves ``f(x) = 0`` by the secant method (Eq. 41), first o
 (until |f| < 100 m), then on the HAC final radius R_F (until |f| < 5 m); once the HAC is entered
 R_F is frozen and only the nominal speedbrake deflection is corrected.  When the qbar level is
 at a bound and the error remains, the nominal speedbrake deflection is corrected instead (the
-rule of Section 3.3).
+rule of Section 3.3).  Optionally (``CFG_LOW_ENERGY``, not in the paper) low-energy stages follow
+when every paper variable is on its range-extending bound and the prediction still falls short:
+the terminal deflection comes down, then the HAC moves toward the ALI; they are undone first
+when the prediction goes long (``_low_energy_stages``).
 """
 
 import math
@@ -21,18 +24,23 @@ from numba import njit
 
 from taemcli.core.cpcs_laws import (
     CP_DSB_FINAL,
+    CP_DSB_FINAL_MAX,
     CP_DSB_NOM,
+    CP_PREFINAL_M,
     CP_QLEVEL,
     CP_RF,
     CS_INFEASIBLE,
     CS_LTAN_PREV,
     CS_PHASE,
+    CS_SLOPE_PF,
     CS_SLOPE_Q,
     CS_SLOPE_RF,
     CS_SLOPE_SB,
+    CS_SLOPE_SB_FINAL,
     PHASE_ACQUISITION,
     PHASE_PREFINAL,
     cpcs_commands,
+    set_hac_exit,
     track_length_to_ali,
 )
 from taemcli.core.eom import rate_limited, rk4_step_ramped
@@ -65,12 +73,17 @@ CFG_SB_MIN = 10
 CFG_SB_MAX = 11
 CFG_RF_FREEZE_S = 12  # R_F (and the qbar level) freeze this long before the HAC tangency, s
 CFG_LAW_DT = 13  # guidance-law sample period (a whole number of predictor steps), s
-N_CORRECTOR_CFG = 14
+CFG_LOW_ENERGY = 14  # 1: the low-energy stages follow the paper's cascade (_low_energy_stages)
+CFG_PF_MIN = 15  # shortest pre-final the low-energy stage may set (minimum entry point), m
+CFG_PF_NOM = 16  # the planned pre-final length, its upper bound, m
+N_CORRECTOR_CFG = 17
 
 STAGE_NONE = 0
 STAGE_QBAR = 1
 STAGE_RF = 2
 STAGE_SPEEDBRAKE = 3
+STAGE_TERMINAL_SPEEDBRAKE = 4  # low-energy stages (not in the paper): terminal deflection,
+STAGE_PREFINAL = 5  # then the HAC moved toward the ALI
 
 PRED_T = 0
 PRED_X = 1  # 6 state columns follow
@@ -224,6 +237,15 @@ def secant_slope(xa: float, fa: float, xb: float, fb: float, slope: float) -> fl
 
 
 @njit(cache=True, error_model="numpy")
+def _set_variable(gp: np.ndarray, k: int, value: float) -> None:
+    """Set correction variable ``gp[k]`` and what is derived from it (the HAC exit point follows
+    the pre-final length)."""
+    gp[k] = value
+    if k == CP_PREFINAL_M:
+        set_hac_exit(gp)
+
+
+@njit(cache=True, error_model="numpy")
 def _secant(
     k: int,
     lo: float,
@@ -261,12 +283,12 @@ def _secant(
         if xb == xa:
             at_bound = True
             break
-        gp[k] = xb
+        _set_variable(gp, k, xb)
         fb, _, _, _ = predict_range_to_ali(x0, act0, gs, gp, onboard, rwy, cfg, traj)
         n += 1
         if not (fb == fb):
             # failed prediction: step back halfway toward the last good value
-            gp[k] = 0.5 * (xa + xb)
+            _set_variable(gp, k, 0.5 * (xa + xb))
             fb, _, _, _ = predict_range_to_ali(x0, act0, gs, gp, onboard, rwy, cfg, traj)
             n += 1
             if not (fb == fb):
@@ -280,7 +302,7 @@ def _secant(
         slope = secant_slope(xa, fa, xb, fb, slope)
         xa = xb
         fa = fb
-    gp[k] = best_x
+    _set_variable(gp, k, best_x)
     gs[slope_index] = slope
     if abs(best_f) >= tol and (best_x == lo or best_x == hi):
         at_bound = True
@@ -327,6 +349,60 @@ def _scan(
 
 
 @njit(cache=True, error_model="numpy")
+def _low_energy_stages(
+    f: float,
+    tol: float,
+    early: bool,
+    x: np.ndarray,
+    act: np.ndarray,
+    gs: np.ndarray,
+    gp: np.ndarray,
+    onboard: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    rwy: np.ndarray,
+    cfg: np.ndarray,
+    traj: np.ndarray,
+) -> tuple[float, int, int, float]:
+    """Low-energy stages (not in the paper, which reports such cases as infeasible).
+
+    Short (``f > tol``), after the paper's cascade has put its variables on their
+    range-extending bounds: the nominal deflection goes to its lower bound, then the *terminal*
+    deflection of our schedule comes down to the same bound (in a vehicle short of energy, the
+    brake the schedule opens for the ALI glide is range thrown away), then, before the HAC only
+    (``early``), the HAC moves toward the ALI along the final line, the pre-final shortening down
+    to ``CFG_PF_MIN``: the Shuttle's minimum entry point, which the baseline has too.
+    Long (``f < -tol``): the same stages undone, last first, before any paper variable moves.
+    Returns ``(f, predictions, stage, value)`` of the last stage that acted.
+    """
+    n = 0
+    stage = STAGE_NONE
+    value = math.nan
+    short = f > tol
+    sb_min = cfg[CFG_SB_MIN]
+    for i in range(3):
+        if abs(f) <= tol:
+            break
+        which = i if short else 2 - i  # short: nominal, terminal, pre-final; long: the reverse
+        if which == 0:
+            if not short or gp[CP_DSB_NOM] <= sb_min:
+                continue  # (long: the nominal deflection is the paper's stage, not undone here)
+            k, lo, hi, slope_index, code = CP_DSB_NOM, sb_min, cfg[CFG_SB_MAX], CS_SLOPE_SB, STAGE_SPEEDBRAKE
+        elif which == 1:
+            lo, hi = sb_min, gp[CP_DSB_FINAL_MAX]
+            if (gp[CP_DSB_NOM] > sb_min or gp[CP_DSB_FINAL] <= lo) if short else gp[CP_DSB_FINAL] >= hi:
+                continue
+            k, slope_index, code = CP_DSB_FINAL, CS_SLOPE_SB_FINAL, STAGE_TERMINAL_SPEEDBRAKE
+        else:
+            lo, hi = cfg[CFG_PF_MIN], cfg[CFG_PF_NOM]
+            if not early or (gp[CP_PREFINAL_M] <= lo if short else gp[CP_PREFINAL_M] >= hi):
+                continue
+            k, slope_index, code = CP_PREFINAL_M, CS_SLOPE_PF, STAGE_PREFINAL
+        f, m, _ = _secant(k, lo, hi, slope_index, tol, int(cfg[CFG_MAX_IT]), f, x, act, gs, gp, onboard, rwy, cfg, traj)
+        n += m
+        stage, value = code, gp[k]
+    return f, n, stage, value
+
+
+@njit(cache=True, error_model="numpy")
 def cpcs_correct(
     x: np.ndarray,
     act: np.ndarray,
@@ -370,7 +446,12 @@ def cpcs_correct(
     early = gs[CS_PHASE] == PHASE_ACQUISITION and (
         gs[CS_LTAN_PREV] <= 0.0 or gs[CS_LTAN_PREV] > vh * cfg[CFG_RF_FREEZE_S]
     )
+    low_energy = cfg[CFG_LOW_ENERGY] > 0.5
     if early:
+        if low_energy and f < -tol_rf:
+            # long: the low-energy stages are undone before any paper variable moves
+            f, m, stage, value = _low_energy_stages(f, tol_rf, True, x, act, gs, gp, onboard, rwy, cfg, traj)
+            n += m
         if abs(f) > tol_q:
             f, m, at_bound = _secant(
                 CP_QLEVEL,
@@ -418,8 +499,9 @@ def cpcs_correct(
                 n += m
                 stage = STAGE_SPEEDBRAKE
                 value = gp[CP_DSB_NOM]
+        rf_at_bound = False
         if abs(f) > tol_rf:
-            f, m, _ = _secant(
+            f, m, rf_at_bound = _secant(
                 CP_RF,
                 cfg[CFG_RF_MIN],
                 cfg[CFG_RF_MAX],
@@ -439,6 +521,11 @@ def cpcs_correct(
             n += m
             stage = STAGE_RF
             value = gp[CP_RF]
+        if low_energy and rf_at_bound and f > tol_rf:
+            f, m, st, v = _low_energy_stages(f, tol_rf, True, x, act, gs, gp, onboard, rwy, cfg, traj)
+            n += m
+            if st != STAGE_NONE:
+                stage, value = st, v
         if abs(f) > tol_q:
             # every stage is at a bound and the error is still above the coarse tolerance: no
             # feasible profile reaches this runway from here (the paper's failure mode)
@@ -447,6 +534,18 @@ def cpcs_correct(
         # after the HAC entry only the speedbrake corrects: the nominal deflection in force, i.e.
         # CP_DSB_NOM in the HAC (it sets the ramp's start) and the terminal one in the pre-final
         k_sb = CP_DSB_FINAL if gs[CS_PHASE] == PHASE_PREFINAL else CP_DSB_NOM
+        in_hac = k_sb == CP_DSB_NOM and low_energy
+        if in_hac and f < -tol_rf:
+            f, m, st, v = _low_energy_stages(f, tol_rf, False, x, act, gs, gp, onboard, rwy, cfg, traj)
+            n += m
+            if st != STAGE_NONE:
+                stage, value = st, v
+        if in_hac and f > tol_rf:
+            # short: the nominal deflection first, then the terminal one (_low_energy_stages)
+            f, m, st, v = _low_energy_stages(f, tol_rf, False, x, act, gs, gp, onboard, rwy, cfg, traj)
+            return st, n + m, f, v
+        if abs(f) <= tol_rf:
+            return stage, n, f, value
         f, m, _ = _secant(
             k_sb,
             cfg[CFG_SB_MIN],

@@ -82,7 +82,7 @@ def hac_tangency(
     """Straight-line tangency from an outside point to the spiral HAC.
 
     The spiral's radius at the tangency depends on the turn to go there, so the tangency to the
-    circle of that radius is iterated to a fixed point (R_2 is small: three to five passes).
+    circle of that radius is iterated to a fixed point, secant-accelerated (two or three passes).
 
     Returns
     -------
@@ -105,20 +105,33 @@ def hac_tangency(
     dy = yc - py
     dist = math.sqrt(dx * dx + dy * dy)
     lam = math.atan2(dy, dx)
-    for _ in range(8):
+    beta_exit = chi_f - turn_dir * 0.5 * math.pi
+    psih_prev = 0.0
+    step_prev = 0.0
+    for k in range(8):
         r_tan = spiral_radius(rf, r2, psih)
         if dist <= r_tan:
             return lam, 0.0, psih, r_tan, False
         l_tan = math.sqrt(dist * dist - r_tan * r_tan)
         chi_tan = lam - turn_dir * math.asin(r_tan / dist)
         beta_t = chi_tan - turn_dir * 0.5 * math.pi
-        beta_exit = chi_f - turn_dir * 0.5 * math.pi
         raw = (turn_dir * (beta_exit - beta_t)) % TWO_PI
         new = _nearest_turn(raw, psih)
-        if abs(new - psih) < 1e-9:
+        step = new - psih
+        if abs(step) < 1e-9:
             psih = new
             break
-        psih = new
+        # secant on new(psih) - psih = 0 after the first plain pass: near the HAC the plain
+        # fixed point contracts slowly (about 6 passes a call), the secant takes two or three
+        nxt = new
+        if k > 0 and step != step_prev:
+            nxt = psih - step * (psih - psih_prev) / (step - step_prev)
+            if abs(nxt - psih) < 1e-9:
+                psih = nxt  # the secant's own correction is below the tolerance: converged
+                break
+        psih_prev = psih
+        step_prev = step
+        psih = nxt
     return chi_tan, l_tan, psih, spiral_radius(rf, r2, psih), True
 
 

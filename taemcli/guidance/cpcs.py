@@ -90,8 +90,7 @@ class CPCSGuidance:
         # runway azimuth), so the hand-over heading is met; the HAC exits on it
         chi_f = float(wrap_angle(float(ali[5]) - float(rwy[RWY_AZ]))) if s.final_line_on_ali_heading else 0.0
         gp[L.CP_CHI_F] = chi_f
-        gp[L.CP_X_HAC] = x_ali - s.prefinal_length_m * math.cos(chi_f)
-        gp[L.CP_Y_HAC] = y_ali - s.prefinal_length_m * math.sin(chi_f)
+        gp[L.CP_PREFINAL_M] = s.prefinal_length_m  # the HAC exit follows it (set_hac_exit below)
         gp[L.CP_ACQ_BANK] = s.acquisition_bank_deg * D2R
         gp[L.CP_ACQ_SWITCH] = s.acquisition_switch_deg * D2R
         gp[L.CP_ACQ_GAIN] = s.acquisition_gain_deg_per_deg
@@ -117,7 +116,9 @@ class CPCSGuidance:
         gp[L.CP_DSB_FINAL] = (
             self._terminal_speedbrake(ali, h_ali) if s.speedbrake_terminal_auto else s.speedbrake_terminal_deg * D2R
         )
+        gp[L.CP_DSB_FINAL_MAX] = gp[L.CP_DSB_FINAL]
         L.set_derived_parameters(gp)
+        L.set_hac_exit(gp)
         self.gp = gp
         self.gs = np.zeros(L.N_CPCS_STATE)
         cfg = np.zeros(P.N_CORRECTOR_CFG)
@@ -135,6 +136,9 @@ class CPCSGuidance:
         cfg[P.CFG_SB_MAX] = s.speedbrake_nominal_max_deg * D2R
         cfg[P.CFG_RF_FREEZE_S] = s.hac_radius_freeze_before_tangency_s
         cfg[P.CFG_LAW_DT] = s.law_period_s
+        cfg[P.CFG_LOW_ENERGY] = 1.0 if s.low_energy_stages else 0.0
+        cfg[P.CFG_PF_MIN] = s.prefinal_length_min_m
+        cfg[P.CFG_PF_NOM] = s.prefinal_length_m
         self.law_period_s = float(s.law_period_s)
         self.cfg = cfg
         self.x0 = np.array(x0, dtype=np.float64)
@@ -143,6 +147,7 @@ class CPCSGuidance:
         self.approach = self._select_approach(str(s.approach))
         self.hac_turn_deg = math.degrees(self.gs[L.CS_PSIH])
         self.prediction_at_start: dict[str, float] = {}
+        self.low_energy_cycles = 0  # cycles whose last stage was a low-energy stage
 
     def _terminal_speedbrake(self, ali: np.ndarray, h_ali: float) -> float:
         """Deflection whose constant-qbar glide at the ALI has the ALI flight-path angle.
@@ -174,6 +179,8 @@ class CPCSGuidance:
             self.settings.sensitivity_qbar_m_per_pa,
             self.settings.sensitivity_hac_radius_m_per_m,
             self.settings.sensitivity_speedbrake_m_per_deg / D2R,
+            self.settings.sensitivity_speedbrake_terminal_m_per_deg / D2R,
+            self.settings.sensitivity_prefinal_m_per_m,
         )
         g = 9.81
         L.track_length_to_ali(self.x0, self.gs, self.gp, self.rwy, g)  # tangency turn to go
@@ -244,9 +251,16 @@ class CPCSGuidance:
         """Run the cascade corrector (Eq. 40-41) and log the cycle."""
         t0 = time.perf_counter()
         if self.settings.speedbrake_terminal_auto and self.gs[L.CS_PHASE] != L.PHASE_PREFINAL:
-            self.gp[L.CP_DSB_FINAL] = self._terminal_speedbrake(self.ali, self.h_ali)
+            # the re-derived deflection is the upper bound of the low-energy stage; a reduction
+            # that stage has made is kept (it is undone by the stage itself when the error goes long)
+            auto = self._terminal_speedbrake(self.ali, self.h_ali)
+            lowered = self.gp[L.CP_DSB_FINAL] < self.gp[L.CP_DSB_FINAL_MAX] - 1e-9
+            self.gp[L.CP_DSB_FINAL_MAX] = auto
+            self.gp[L.CP_DSB_FINAL] = min(self.gp[L.CP_DSB_FINAL], auto) if lowered else auto
         stage, n, miss, value = P.cpcs_correct(x, act, self.gs, self.gp, self.onboard, self.rwy, self.cfg)
         cpu = time.perf_counter() - t0
+        if stage in (P.STAGE_TERMINAL_SPEEDBRAKE, P.STAGE_PREFINAL):
+            self.low_energy_cycles += 1
         if not self.prediction_at_start:
             _, s_pred, t_pred, _ = P.predict_range_to_ali(
                 x, act, self.gs, self.gp, self.onboard, self.rwy, self.cfg, np.empty((0, P.N_PRED_COLS))
@@ -297,6 +311,8 @@ class CPCSGuidance:
             "hac_final_radius_m": float(self.gp[L.CP_RF]),
             "speedbrake_nominal_deg": math.degrees(self.gp[L.CP_DSB_NOM]),
             "speedbrake_terminal_deg": math.degrees(self.gp[L.CP_DSB_FINAL]),
+            "prefinal_length_m": float(self.gp[L.CP_PREFINAL_M]),
+            "low_energy_stage_used": self.low_energy_cycles > 0,
             "infeasible": bool(self.gs[L.CS_INFEASIBLE] > 0.5),
             "course_start_deg": math.degrees(math.atan2(yd, xd)),
             **{f"start_{k}": v for k, v in self.prediction_at_start.items()},

@@ -63,6 +63,16 @@ class CPCSSettings(ConfigModel):
     hac_final_radius_m: float = Field(4300.0, gt=0.0, description="Initial HAC final radius R_F, m.")
     hac_spiral_r2_m_per_rad2: float = Field(93.0, ge=0.0, description="Spiral coefficient R_2 (Eq. 33), m/rad^2.")
     prefinal_length_m: float = Field(2000.0, ge=0.0, description="HAC exit to ALI distance (Eq. 35), m.")
+    # low-energy stages after the paper's cascade (not in the paper; off: the paper's cascade alone)
+    low_energy_stages: bool = Field(
+        True,
+        description="When every paper stage is on its range-extending bound and the prediction still falls "
+        "short: lower the terminal speedbrake deflection, then (before the HAC) shorten the pre-final down to "
+        "prefinal_length_min_m, moving the HAC toward the ALI (the Shuttle's minimum entry point).",
+    )
+    prefinal_length_min_m: float = Field(
+        1000.0, ge=0.0, description="Shortest pre-final the low-energy stage may set (minimum entry point), m."
+    )
     final_line_on_ali_heading: bool = Field(
         True, description="Align the pre-final line with the ALI heading (else with the runway azimuth)."
     )
@@ -90,7 +100,7 @@ class CPCSSettings(ConfigModel):
     prefinal_y_gain_deg_per_m: float = Field(0.3, ge=0.0, description="G_y^p of Eq. 39, deg/m.")
     prefinal_ydot_gain_deg_per_mps: float = Field(3.0, ge=0.0, description="G_y^d of Eq. 39, deg/(m/s).")
     prefinal_gamma_blend: float = Field(
-        0.0, ge=0.0, le=1.0, description="Pre-final weight of the ALI flight-path angle in gamma_ref (0: Eq. 21)."
+        0.5, ge=0.0, le=1.0, description="Pre-final weight of the ALI flight-path angle in gamma_ref (0: Eq. 21)."
     )
     prefinal_bank_max_deg: float = Field(30.0, gt=0.0, le=80.0, description="Pre-final bank limit, deg.")
     # corrector (Eq. 40-41)
@@ -98,9 +108,17 @@ class CPCSSettings(ConfigModel):
     hac_radius_tolerance_m: float = Field(5.0, gt=0.0, description="Stage 2 and 3 end below this error, m.")
     max_iterations: int = Field(8, ge=1, le=50, description="Secant iterations per stage and cycle.")
     # warm-start slopes measured by `taem sensitivity campaigns/nominal.yaml` (Section 5.1)
-    sensitivity_qbar_m_per_pa: float = Field(0.5232, description="Warm start d(range error)/d(qbar level), m/Pa.")
-    sensitivity_hac_radius_m_per_m: float = Field(1.568, description="Warm start d(range error)/d(R_F), m/m.")
-    sensitivity_speedbrake_m_per_deg: float = Field(92.77, description="Warm start d(range error)/d(dsb), m/deg.")
+    sensitivity_qbar_m_per_pa: float = Field(0.5416, description="Warm start d(range error)/d(qbar level), m/Pa.")
+    sensitivity_hac_radius_m_per_m: float = Field(1.585, description="Warm start d(range error)/d(R_F), m/m.")
+    sensitivity_speedbrake_m_per_deg: float = Field(93.48, description="Warm start d(range error)/d(dsb), m/deg.")
+    # the low-energy stages' warm starts were measured on the aerodynamic corner case in flight
+    # (t = 24 s, predictor scans): 304 m over 21.5 deg of terminal deflection, 790 m over 1000 m of pre-final
+    sensitivity_speedbrake_terminal_m_per_deg: float = Field(
+        14.0, description="Warm start d(range error)/d(terminal dsb) of the low-energy stage, m/deg."
+    )
+    sensitivity_prefinal_m_per_m: float = Field(
+        0.8, description="Warm start d(range error)/d(pre-final length) of the low-energy stage, m/m."
+    )
     # aerodynamic correction (Eq. 42-45)
     aero_correction: bool = Field(True, description="Apply the in-flight aerodynamic correction (Eq. 42-45).")
     aero_correction_time_constant_s: float = Field(5.0, gt=0.0, description="Filter time constant of Z, s.")
@@ -132,6 +150,14 @@ class CPCSSettings(ConfigModel):
         lo, hi = info.data.get(lo_name), info.data.get(hi_name)
         if lo is not None and hi is not None and not lo <= v <= hi:
             raise ValueError(f"must lie in [{lo_name}, {hi_name}] = [{lo:g}, {hi:g}], got {v:g}")
+        return v
+
+    @field_validator("prefinal_length_min_m")
+    @classmethod
+    def _shortest_prefinal_below_planned(cls, v: float, info: ValidationInfo) -> float:
+        planned = info.data.get("prefinal_length_m")
+        if planned is not None and v > planned:
+            raise ValueError(f"must not exceed prefinal_length_m ({planned:g} m), got {v:g}")
         return v
 
     @field_validator("qbar_level_bottom_m")

@@ -169,6 +169,7 @@ def page_title(d: MonteCarloData) -> Figure:
         ("mean dE, m", "all_mean_dE_m", 1),
         ("std dE, m", "all_std_dE_m", 1),
         ("mean CPU per flight, s", "cpu_s_mean", 3),
+        ("low-energy stage used, cases", "low_energy_cases", 0),
     ]
     # "paper Shuttle" rather than the full label: the four value columns share two thirds of the width
     cols = [S.guidance_label(g) for g in d.guidances] + [
@@ -192,7 +193,7 @@ def page_title(d: MonteCarloData) -> Figure:
         cells.append(row)
     widths = [0.34] + [0.66 / len(cols)] * len(cols)
     tab = _table(ax, cells, ["", *cols], colWidths=widths)
-    tab.scale(1.0, 1.25)
+    tab.scale(1.0, 1.17)
     for (r, c), cell in tab.get_celld().items():
         if c == 0 and r > 0:
             cell.set_text_props(ha="left")

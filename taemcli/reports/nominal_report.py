@@ -379,7 +379,8 @@ def plot_cycles(logs: Mapping[str, pd.DataFrame], stats: pd.DataFrame, colors: M
     for k in sorted(stages):
         handles.append(Line2D([], [], linestyle="none", marker=S.stage_marker(k), color="0.6", markeredgecolor="k"))
         labels.append(S.stage_label(k))
-    G.legend_below(fig, handles, labels, ncols=len(labels))
+    # one row holds up to four entries; the stages of a low-energy flight need a second row
+    G.legend_below(fig, handles, labels, ncols=min(len(labels), 4))
     return fig.get_figure(root=True)
 
 

@@ -69,9 +69,11 @@ STAGE_LABELS: dict[int, str] = {
     1: "stage 1: qbar level",
     2: "stage 2: HAC final radius R_F",
     3: "stage 3: speedbrake",
+    4: "low energy: terminal brake",
+    5: "low energy: pre-final",
 }
 """Labels of the CPCS corrector stages logged in the ``stage`` column of the cycle log."""
-STAGE_MARKERS: dict[int, str] = {0: "x", 1: "o", 2: "s", 3: "^"}
+STAGE_MARKERS: dict[int, str] = {0: "x", 1: "o", 2: "s", 3: "^", 4: "v", 5: "P"}
 """Marker of each corrector stage."""
 
 
