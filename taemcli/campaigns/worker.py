@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from taemcli.core.cpcs_predictor import STAGE_PREFINAL, STAGE_TERMINAL_SPEEDBRAKE
+from taemcli.core.cpcs_predictor import LOW_ENERGY_STAGES
 
 FAULTS_ENV = "TAEM_MC_FAULTS"
 """Environment variable read by ``taem montecarlo`` for :class:`FaultInjection` (tests only)."""
@@ -41,7 +41,6 @@ PATH_COLUMNS: tuple[str, ...] = ("qbar_min_pa", "qbar_max_pa", "n_max_g", "t_fin
 CORRECTOR_COLUMNS: tuple[str, ...] = ("cycles", "predictions_max", "correction_cpu_max_s", "low_energy_cycles")
 """Guidance cycles flown, most predictions in one cycle, the longest correction and the cycles
 whose last stage was a low-energy stage (CPCS; stage codes 4-5 of ``cpcs_predictor``)."""
-LOW_ENERGY_STAGES = (STAGE_TERMINAL_SPEEDBRAKE, STAGE_PREFINAL)
 TIMING_COLUMNS: tuple[str, ...] = ("cpu_s", "wall_s")
 """Compute time of the flight (CPU of the flying thread) and its wall time; differ between runs."""
 

@@ -84,6 +84,7 @@ STAGE_RF = 2
 STAGE_SPEEDBRAKE = 3
 STAGE_TERMINAL_SPEEDBRAKE = 4  # low-energy stages (not in the paper): terminal deflection,
 STAGE_PREFINAL = 5  # then the HAC moved toward the ALI
+LOW_ENERGY_STAGES = (STAGE_TERMINAL_SPEEDBRAKE, STAGE_PREFINAL)
 
 PRED_T = 0
 PRED_X = 1  # 6 state columns follow
@@ -536,34 +537,36 @@ def cpcs_correct(
         k_sb = CP_DSB_FINAL if gs[CS_PHASE] == PHASE_PREFINAL else CP_DSB_NOM
         in_hac = k_sb == CP_DSB_NOM and low_energy
         if in_hac and f < -tol_rf:
+            # long: a lowered terminal deflection goes back up before the nominal one moves
             f, m, st, v = _low_energy_stages(f, tol_rf, False, x, act, gs, gp, onboard, rwy, cfg, traj)
             n += m
             if st != STAGE_NONE:
                 stage, value = st, v
-        if in_hac and f > tol_rf:
-            # short: the nominal deflection first, then the terminal one (_low_energy_stages)
+        if abs(f) > tol_rf:
+            f, m, _ = _secant(
+                k_sb,
+                cfg[CFG_SB_MIN],
+                cfg[CFG_SB_MAX],
+                CS_SLOPE_SB,
+                tol_rf,
+                max_it,
+                f,
+                x,
+                act,
+                gs,
+                gp,
+                onboard,
+                rwy,
+                cfg,
+                traj,
+            )
+            n += m
+            stage = STAGE_SPEEDBRAKE
+            value = gp[k_sb]
+        if in_hac and f > tol_rf and gp[CP_DSB_NOM] <= cfg[CFG_SB_MIN]:
+            # still short with the nominal deflection closed: the terminal one comes down
             f, m, st, v = _low_energy_stages(f, tol_rf, False, x, act, gs, gp, onboard, rwy, cfg, traj)
-            return st, n + m, f, v
-        if abs(f) <= tol_rf:
-            return stage, n, f, value
-        f, m, _ = _secant(
-            k_sb,
-            cfg[CFG_SB_MIN],
-            cfg[CFG_SB_MAX],
-            CS_SLOPE_SB,
-            tol_rf,
-            max_it,
-            f,
-            x,
-            act,
-            gs,
-            gp,
-            onboard,
-            rwy,
-            cfg,
-            traj,
-        )
-        n += m
-        stage = STAGE_SPEEDBRAKE
-        value = gp[k_sb]
+            n += m
+            if st != STAGE_NONE:
+                stage, value = st, v
     return stage, n, f, value

@@ -259,7 +259,7 @@ class CPCSGuidance:
             self.gp[L.CP_DSB_FINAL] = min(self.gp[L.CP_DSB_FINAL], auto) if lowered else auto
         stage, n, miss, value = P.cpcs_correct(x, act, self.gs, self.gp, self.onboard, self.rwy, self.cfg)
         cpu = time.perf_counter() - t0
-        if stage in (P.STAGE_TERMINAL_SPEEDBRAKE, P.STAGE_PREFINAL):
+        if stage in P.LOW_ENERGY_STAGES:
             self.low_energy_cycles += 1
         if not self.prediction_at_start:
             _, s_pred, t_pred, _ = P.predict_range_to_ali(

@@ -22,7 +22,7 @@ CORNER = CaseDispersion(cl_factor=0.85, cd_factor=1.15, density_factor=1.10)
 # "measurably worse" without the correction: the terminal |dx| must grow past the 500 m success
 # limit and by at least ten times the corrected miss (measured: 0.7 m against 3.3 km)
 WORSE_FACTOR = 10.0
-STAGE_LOW_ENERGY = {P.STAGE_TERMINAL_SPEEDBRAKE, P.STAGE_PREFINAL}
+STAGE_LOW_ENERGY = set(P.LOW_ENERGY_STAGES)
 
 
 def _with_cpcs(campaign: Campaign, **update: Any) -> Campaign:
